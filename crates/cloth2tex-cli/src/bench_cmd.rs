@@ -1,0 +1,57 @@
+//! `cloth2tex bench ...`: benchmarks that print measured figures.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Subcommand;
+use cloth2tex_mesh::{library, BuildOptions, Template};
+
+/// Benchmarks.
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// Time building every built-in template (mesh, graph, blendshapes).
+    Templates {
+        /// Repetitions; the median is reported.
+        #[arg(long, default_value_t = 3)]
+        runs: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Runs a benchmark.
+pub fn run(cmd: BenchCommand) -> Result<()> {
+    match cmd {
+        BenchCommand::Templates { runs, json } => {
+            let opts = BuildOptions::default();
+            let mut per = Vec::new();
+            for name in library::names() {
+                let mut times = Vec::new();
+                for _ in 0..runs.max(1) {
+                    let start = Instant::now();
+                    Template::builtin(name, &opts)?;
+                    times.push(start.elapsed().as_secs_f64() * 1e3);
+                }
+                per.push((name, median(times)));
+            }
+            let total: f64 = per.iter().map(|(_, t)| t).sum();
+            if json {
+                let map: serde_json::Map<String, serde_json::Value> =
+                    per.iter().map(|(n, t)| (format!("{n}_ms"), (*t).into())).collect();
+                println!("{}", serde_json::json!({ "templates": map, "total_ms": total }));
+            } else {
+                for (n, t) in &per {
+                    println!("{n:<12} {t:8.1} ms");
+                }
+                println!("{:<12} {total:8.1} ms (target: under 2000 ms, release build)", "total");
+            }
+            Ok(())
+        }
+    }
+}

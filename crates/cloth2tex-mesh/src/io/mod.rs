@@ -1,0 +1,4 @@
+//! Mesh files: Wavefront OBJ (+ MTL) and binary glTF.
+
+pub mod glb;
+pub mod obj;

@@ -1,0 +1,79 @@
+//! Edge structure of a mesh: which faces use each edge, UV islands, and the
+//! seams and openings along the UV panel borders.
+
+use std::collections::HashMap;
+
+use glam::Vec2;
+
+use crate::mesh::Mesh;
+
+/// For each undirected edge `(min, max)`, the faces using it and whether
+/// they traverse it as `min -> max`.
+pub fn edge_faces(faces: &[[u32; 3]]) -> HashMap<(u32, u32), Vec<(usize, bool)>> {
+    let mut map: HashMap<(u32, u32), Vec<(usize, bool)>> = HashMap::new();
+    for (f, t) in faces.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            map.entry((a.min(b), a.max(b))).or_default().push((f, a < b));
+        }
+    }
+    map
+}
+
+/// Connected components of faces that share UV edges; returns an island
+/// index per face and the island count.
+pub fn uv_islands(mesh: &Mesh) -> (Vec<usize>, usize) {
+    let n = mesh.face_count();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for list in edge_faces(&mesh.face_uvs).values() {
+        for w in list.windows(2) {
+            let (a, b) = (find(&mut parent, w[0].0), find(&mut parent, w[1].0));
+            parent[a] = b;
+        }
+    }
+    let mut ids = HashMap::new();
+    let island: Vec<usize> = (0..n)
+        .map(|f| {
+            let root = find(&mut parent, f);
+            let next = ids.len();
+            *ids.entry(root).or_insert(next)
+        })
+        .collect();
+    (island, ids.len())
+}
+
+/// A border edge of a UV island, in UV space.
+#[derive(Clone, Copy, Debug)]
+pub struct BorderEdge {
+    /// UV end points.
+    pub uv: [Vec2; 2],
+    /// Sewn to another panel (true) or an opening of the garment (false).
+    pub sewn: bool,
+}
+
+/// Every UV border edge, marked sewn where the 3D edge has a second face.
+pub fn uv_border_edges(mesh: &Mesh) -> Vec<BorderEdge> {
+    let geometric = edge_faces(&mesh.faces);
+    let mut out = Vec::new();
+    for (&(a, b), list) in &edge_faces(&mesh.face_uvs) {
+        let [(f, _)] = list[..] else { continue };
+        let (t, uvt) = (mesh.faces[f], mesh.face_uvs[f]);
+        let k = (0..3)
+            .find(|&k| {
+                let (x, y) = (uvt[k], uvt[(k + 1) % 3]);
+                (x.min(y), x.max(y)) == (a, b)
+            })
+            .expect("edge belongs to its face");
+        let (p, q) = (t[k], t[(k + 1) % 3]);
+        let sewn = geometric.get(&(p.min(q), p.max(q))).is_some_and(|l| l.len() > 1);
+        out.push(BorderEdge { uv: [mesh.uvs[a as usize], mesh.uvs[b as usize]], sewn });
+    }
+    out
+}

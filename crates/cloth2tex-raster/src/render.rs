@@ -1,0 +1,135 @@
+//! Plain (non-differentiable) rendering of a textured mesh to RGBA with
+//! antialiasing by supersampling: alpha is the pixel's coverage.
+
+use cloth2tex_mesh::Mesh;
+use glam::{Vec2, Vec3};
+use image::{Rgba, RgbaImage};
+
+use crate::camera::OrthoCamera;
+
+/// Surface colour of a render.
+#[derive(Clone, Copy, Debug)]
+pub enum Material<'a> {
+    /// Sample this UV texture bilinearly (row 0 is v = 1).
+    Texture(&'a RgbaImage),
+    /// One linear RGB colour in [0, 1].
+    Colour([f32; 3]),
+}
+
+/// How to render.
+#[derive(Clone, Copy, Debug)]
+pub struct RenderOptions<'a> {
+    /// Surface colour.
+    pub material: Material<'a>,
+    /// Emission only (false) or a headlight that shades by the normal (true).
+    pub shaded: bool,
+    /// Samples per pixel along each axis (antialiasing).
+    pub supersample: u32,
+}
+
+impl Default for RenderOptions<'_> {
+    fn default() -> Self {
+        RenderOptions { material: Material::Colour([0.8, 0.8, 0.8]), shaded: false, supersample: 3 }
+    }
+}
+
+/// Bilinear texture lookup at `uv` (v up), clamped at the borders; RGB in [0, 1].
+pub fn sample_texture(tex: &RgbaImage, uv: Vec2) -> Vec3 {
+    let (w, h) = (tex.width() as f32, tex.height() as f32);
+    let x = (uv.x * w - 0.5).clamp(0.0, w - 1.0);
+    let y = ((1.0 - uv.y) * h - 0.5).clamp(0.0, h - 1.0);
+    let (x0, y0) = (x.floor() as u32, y.floor() as u32);
+    let (x1, y1) = ((x0 + 1).min(tex.width() - 1), (y0 + 1).min(tex.height() - 1));
+    let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+    let px = |x, y| {
+        let p = tex.get_pixel(x, y);
+        Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 255.0
+    };
+    px(x0, y0).lerp(px(x1, y0), fx).lerp(px(x0, y1).lerp(px(x1, y1), fx), fy)
+}
+
+/// Renders `mesh` seen by `cam`.
+pub fn render(mesh: &Mesh, cam: &OrthoCamera, opts: &RenderOptions) -> RgbaImage {
+    let ss = opts.supersample.max(1);
+    let (w, h) = ((cam.width * ss) as usize, (cam.height * ss) as usize);
+    let mut depth = vec![f32::INFINITY; w * h];
+    let mut hit = vec![(u32::MAX, 0f32, 0f32); w * h];
+    let projected: Vec<Vec3> = mesh
+        .positions
+        .iter()
+        .map(|&p| {
+            let q = cam.project(p);
+            Vec3::new(q.x * ss as f32, q.y * ss as f32, q.z)
+        })
+        .collect();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        let [a, b, c] = face.map(|i| projected[i as usize]);
+        let area = (b - a).truncate().perp_dot((c - a).truncate());
+        if area.abs() < 1e-12 {
+            continue;
+        }
+        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+        let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
+        let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
+        let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
+        let y1 = ((hi.y - 0.5).floor() as i64).min(h as i64 - 1);
+        for y in y0 as i64..=y1 {
+            for x in x0 as i64..=x1 {
+                let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let w0 = (b.truncate() - q).perp_dot(c.truncate() - q) / area;
+                let w1 = (c.truncate() - q).perp_dot(a.truncate() - q) / area;
+                let w2 = 1.0 - w0 - w1;
+                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                    continue;
+                }
+                let z = w0 * a.z + w1 * b.z + w2 * c.z;
+                let i = y as usize * w + x as usize;
+                if z < depth[i] {
+                    depth[i] = z;
+                    hit[i] = (f as u32, w0, w1);
+                }
+            }
+        }
+    }
+    let normals = opts.shaded.then(|| mesh.vertex_normals());
+    let toward = cam.toward_camera();
+    let shade = |&(f, w0, w1): &(u32, f32, f32)| -> Vec3 {
+        let f = f as usize;
+        let bary = [w0, w1, 1.0 - w0 - w1];
+        let colour = match opts.material {
+            Material::Colour(c) => Vec3::from(c),
+            Material::Texture(tex) => {
+                let uv = mesh.uv_triangle(f).iter().zip(bary).map(|(t, b)| *t * b).sum();
+                sample_texture(tex, uv)
+            }
+        };
+        match &normals {
+            None => colour,
+            Some(n) => {
+                let nrm: Vec3 = mesh.faces[f].iter().zip(bary).map(|(&v, b)| n[v as usize] * b).sum();
+                colour * (0.3 + 0.7 * nrm.normalize_or_zero().dot(toward).abs())
+            }
+        }
+    };
+    let mut out = RgbaImage::new(cam.width, cam.height);
+    for py in 0..cam.height as usize {
+        for px in 0..cam.width as usize {
+            let (mut sum, mut covered) = (Vec3::ZERO, 0u32);
+            for sy in 0..ss as usize {
+                for sx in 0..ss as usize {
+                    let s = &hit[(py * ss as usize + sy) * w + px * ss as usize + sx];
+                    if s.0 != u32::MAX {
+                        sum += shade(s);
+                        covered += 1;
+                    }
+                }
+            }
+            if covered > 0 {
+                let c = (sum / covered as f32 * 255.0).round().clamp(Vec3::ZERO, Vec3::splat(255.0));
+                let alpha = (255.0 * covered as f32 / (ss * ss) as f32).round() as u8;
+                out.put_pixel(px as u32, py as u32, Rgba([c.x as u8, c.y as u8, c.z as u8, alpha]));
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,1 @@
+//! Integration tests for the cloth2tex binary live in `tests/` beside this file.
