@@ -94,7 +94,8 @@ pub fn run(cmd: TemplatesCommand) -> Result<()> {
         TemplatesCommand::SuggestLandmarks { obj, like, out } => {
             let reference = Template::builtin(&like, &BuildOptions::default())?;
             let mesh = io::obj::read(&obj)?;
-            let suggested = landmarks::transfer(&reference.mesh, &reference.landmarks, &mesh);
+            let panels = cloth2tex_mesh::template::panels_by_island(&mesh);
+            let suggested = landmarks::transfer(&reference.mesh, &reference.landmarks, &mesh, &panels);
             suggested.save(&out)?;
             println!("wrote {} landmarks to {}", suggested.count(), out.display());
             Ok(())

@@ -40,7 +40,7 @@ pub fn poisson_height(points: &[Vec2], triangles: &[[u32; 3]], pinned: &[bool]) 
         }
     };
     let b: Vec<f64> = (0..n).map(|i| if pinned[i] { 0.0 } else { mass[i] }).collect();
-    conjugate_gradient(apply, &b, 2000, 1e-10).into_iter().map(|v| v.max(0.0) as f32).collect()
+    conjugate_gradient(apply, &b, 2000, 1e-7).into_iter().map(|v| v.max(0.0) as f32).collect()
 }
 
 fn conjugate_gradient(apply: impl Fn(&[f64], &mut [f64]), b: &[f64], iters: usize, tol: f64) -> Vec<f64> {

@@ -69,29 +69,43 @@ impl Landmarks {
 
 /// Suggests landmarks for a foreign mesh by transferring those of a
 /// reference template: both meshes are normalised to their (x, y) bounding
-/// boxes, and each landmark goes to the nearest vertex whose normal does not
-/// face away from that view's camera. A starting point for a person to check
-/// (the UV layout picture shows where they landed).
-pub fn transfer(reference: &crate::Mesh, reference_landmarks: &Landmarks, target: &crate::Mesh) -> Landmarks {
+/// boxes, and each landmark of a view goes to the nearest vertex of the
+/// target's faces on that view's panel (`target_panels`, one per face),
+/// on a UV border where the reference landmark is on one. A
+/// starting point for a person to check: the UV layout picture shows where
+/// they landed.
+pub fn transfer(
+    reference: &crate::Mesh,
+    reference_landmarks: &Landmarks,
+    target: &crate::Mesh,
+    target_panels: &[Panel],
+) -> Landmarks {
     let norm = |m: &crate::Mesh| {
         let (lo, hi) = m.bounds();
         move |p: glam::Vec3| (p.truncate() - lo.truncate()) / (hi - lo).truncate().max(glam::Vec2::splat(1e-9))
     };
     let (nr, nt) = (norm(reference), norm(target));
-    let normals = target.vertex_normals();
+    // Landmarks on a panel border (most are) stay on a border.
+    let (ref_border, target_border) =
+        (crate::topology::uv_border_vertices(reference), crate::topology::uv_border_vertices(target));
     let mut out = Landmarks::default();
     for panel in Panel::BOTH {
-        let facing = if panel == Panel::Front { 1.0 } else { -1.0 };
+        let mut candidates: Vec<u32> = target
+            .faces
+            .iter()
+            .zip(target_panels)
+            .filter(|(_, p)| **p == panel)
+            .flat_map(|(f, _)| f.iter().copied())
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
         for (label, &v) in reference_landmarks.view(panel) {
             let goal = nr(reference.positions[v as usize]);
-            let best = (0..target.vertex_count())
-                .filter(|&i| normals[i].z * facing > -0.3)
-                .min_by(|&a, &b| {
-                    let d = |i: usize| nt(target.positions[i]).distance_squared(goal);
-                    d(a).total_cmp(&d(b))
-                });
-            if let Some(b) = best {
-                out.view_mut(panel).insert(label.clone(), b as u32);
+            let d = |i: u32| nt(target.positions[i as usize]).distance_squared(goal);
+            let on_border = ref_border[v as usize];
+            let pool = candidates.iter().copied().filter(|&i| !on_border || target_border[i as usize]);
+            if let Some(best) = pool.min_by(|&a, &b| d(a).total_cmp(&d(b))) {
+                out.view_mut(panel).insert(label.clone(), best);
             }
         }
     }

@@ -87,6 +87,12 @@ impl TemplateSpec {
         self.params.iter().map(|(k, r)| (k.clone(), r.default)).collect()
     }
 
+    /// Every parameter drawn uniformly from its range, deterministically from `seed`.
+    pub fn random_shape(&self, seed: u64) -> Shape {
+        let mut rng = SplitMix64(seed);
+        self.params.iter().map(|(k, r)| (k.clone(), r.min + (r.max - r.min) * rng.next_f32())).collect()
+    }
+
     /// The default shape with `overrides` applied, each checked against its range.
     pub fn shape_with(&self, overrides: &Shape) -> Result<Shape, Error> {
         let mut shape = self.default_shape();
@@ -112,4 +118,24 @@ pub fn param(shape: &Shape, name: &str) -> Result<f32, Error> {
         .get(name)
         .copied()
         .ok_or_else(|| Error::Spec(format!("missing shape parameter `{name}`")))
+}
+
+/// A small, fast, seedable generator (SplitMix64) for reproducible draws.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn next_f32(&mut self) -> f32 {
+        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
+    }
 }

@@ -70,15 +70,16 @@ impl Template {
         let garment = outline::build(spec, shape)?;
         let area = panel_area(&garment.front) + panel_area(&garment.back);
         let mut h = (2.0 * area / (3f32.sqrt() * opts.vertices as f32)).sqrt();
-        let mut sewn = sew(&garment.front, &garment.back, h, shape)?;
+        let mut panels = mesh_panels(&garment.front, &garment.back, h)?;
         for _ in 0..4 {
-            let ratio = sewn.mesh.vertex_count() as f32 / opts.vertices as f32;
+            let ratio = sewn_vertex_count(&panels) as f32 / opts.vertices as f32;
             if (ratio - 1.0).abs() < 0.02 {
                 break;
             }
             h *= ratio.sqrt();
-            sewn = sew(&garment.front, &garment.back, h, shape)?;
+            panels = mesh_panels(&garment.front, &garment.back, h)?;
         }
+        let sewn = sew(&panels, shape)?;
         let Sewn { mesh, face_panels, panel_vertices } = sewn;
 
         let mut landmarks = Landmarks::default();
@@ -107,14 +108,12 @@ impl Template {
         Ok(Template { name: spec.name.clone(), mesh, face_panels, landmarks, graph, blendshapes, shape: shape.clone() })
     }
 
-    /// Loads a user's template: any OBJ plus a landmark JSON. Faces whose
-    /// normal points to +z belong to the front panel, the others to the back.
+    /// Loads a user's template: any OBJ plus a landmark JSON. Each UV island
+    /// belongs to the panel its faces mostly look at (+z front, -z back).
     pub fn from_obj(obj: &Path, landmarks: &Path, opts: &BuildOptions) -> Result<Self, Error> {
         let mesh = crate::io::obj::read(obj)?;
         let landmarks = Landmarks::load(landmarks, mesh.vertex_count())?;
-        let face_panels = (0..mesh.face_count())
-            .map(|f| if mesh.face_normal(f).z >= 0.0 { Panel::Front } else { Panel::Back })
-            .collect();
+        let face_panels = panels_by_island(&mesh);
         let graph = DeformationGraph::build(&mesh, opts.decimation, opts.k);
         let name = obj.file_stem().map_or("template".into(), |s| s.to_string_lossy().into_owned());
         Ok(Template { name, mesh, face_panels, landmarks, graph, blendshapes: Vec::new(), shape: Shape::new() })
@@ -134,6 +133,17 @@ impl Template {
     }
 }
 
+/// The panel of each face of a foreign mesh: each UV island belongs to the
+/// panel its faces mostly look at (+z front, -z back).
+pub fn panels_by_island(mesh: &Mesh) -> Vec<Panel> {
+    let (island, count) = crate::topology::uv_islands(mesh);
+    let mut facing = vec![0f32; count];
+    for (f, &i) in island.iter().enumerate() {
+        facing[i] += mesh.face_normal(f).z;
+    }
+    island.iter().map(|&i| if facing[i] >= 0.0 { Panel::Front } else { Panel::Back }).collect()
+}
+
 /// Area of a panel (outer boundary minus holes), by the shoelace formula.
 fn panel_area(outline: &PanelOutline) -> f32 {
     let ring_area = |lp: &outline::Loop| {
@@ -150,11 +160,20 @@ struct Sewn {
     panel_vertices: [Vec<u32>; 2],
 }
 
-/// Meshes both panels with edge length `h`, inflates them and sews them
-/// together along their common seams.
-fn sew(front: &PanelOutline, back: &PanelOutline, h: f32, shape: &Shape) -> Result<Sewn, Error> {
+/// Meshes both panels with target edge length `h`.
+fn mesh_panels(front: &PanelOutline, back: &PanelOutline, h: f32) -> Result<[PanelMesh; 2], Error> {
+    Ok([triangulate(front, h)?, triangulate(back, h)?])
+}
+
+/// Vertices of the sewn garment: seam vertices count once.
+fn sewn_vertex_count(panels: &[PanelMesh; 2]) -> usize {
+    let shared = panels[1].on_seam.iter().filter(|s| **s).count();
+    panels[0].points.len() + panels[1].points.len() - shared
+}
+
+/// Inflates both panels and sews them together along their common seams.
+fn sew(panels: &[PanelMesh; 2], shape: &Shape) -> Result<Sewn, Error> {
     let (k, a) = (param(shape, "flatness")?, param(shape, "edge_softness")?);
-    let panels = [triangulate(front, h)?, triangulate(back, h)?];
     let (lo, hi) = panels.iter().flat_map(|p| p.points.iter()).fold(
         (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
         |(lo, hi), q| (lo.min(*q), hi.max(*q)),
@@ -167,7 +186,7 @@ fn sew(front: &PanelOutline, back: &PanelOutline, h: f32, shape: &Shape) -> Resu
     let mut face_panels = Vec::new();
     let mut panel_vertices = [Vec::new(), Vec::new()];
     let mut seam_vertex: HashMap<(usize, usize), u32> = HashMap::new();
-    for (pi, (panel, pm)) in Panel::BOTH.iter().zip(&panels).enumerate() {
+    for (pi, (panel, pm)) in Panel::BOTH.iter().zip(panels).enumerate() {
         let u = poisson_height(&pm.points, &pm.triangles, &pm.on_seam);
         let sign = if *panel == Panel::Front { 1.0 } else { -1.0 };
         let uv_base = mesh.uvs.len() as u32;

@@ -58,22 +58,44 @@ pub struct BorderEdge {
     pub sewn: bool,
 }
 
-/// Every UV border edge, marked sewn where the 3D edge has a second face.
-pub fn uv_border_edges(mesh: &Mesh) -> Vec<BorderEdge> {
-    let geometric = edge_faces(&mesh.faces);
+/// Border edges of the UV islands, as (face, corner k): the edge runs from
+/// corner k to corner k + 1 of that face.
+fn border_corners(mesh: &Mesh) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for (&(a, b), list) in &edge_faces(&mesh.face_uvs) {
         let [(f, _)] = list[..] else { continue };
-        let (t, uvt) = (mesh.faces[f], mesh.face_uvs[f]);
+        let uvt = mesh.face_uvs[f];
         let k = (0..3)
             .find(|&k| {
                 let (x, y) = (uvt[k], uvt[(k + 1) % 3]);
                 (x.min(y), x.max(y)) == (a, b)
             })
             .expect("edge belongs to its face");
-        let (p, q) = (t[k], t[(k + 1) % 3]);
-        let sewn = geometric.get(&(p.min(q), p.max(q))).is_some_and(|l| l.len() > 1);
-        out.push(BorderEdge { uv: [mesh.uvs[a as usize], mesh.uvs[b as usize]], sewn });
+        out.push((f, k));
     }
     out
+}
+
+/// Every UV border edge, marked sewn where the 3D edge has a second face.
+pub fn uv_border_edges(mesh: &Mesh) -> Vec<BorderEdge> {
+    let geometric = edge_faces(&mesh.faces);
+    border_corners(mesh)
+        .into_iter()
+        .map(|(f, k)| {
+            let (t, uvt) = (mesh.faces[f], mesh.face_uvs[f]);
+            let (p, q) = (t[k], t[(k + 1) % 3]);
+            let sewn = geometric.get(&(p.min(q), p.max(q))).is_some_and(|l| l.len() > 1);
+            BorderEdge { uv: [mesh.uvs[uvt[k] as usize], mesh.uvs[uvt[(k + 1) % 3] as usize]], sewn }
+        })
+        .collect()
+}
+
+/// Whether each vertex (position index) lies on a UV island border.
+pub fn uv_border_vertices(mesh: &Mesh) -> Vec<bool> {
+    let mut on = vec![false; mesh.vertex_count()];
+    for (f, k) in border_corners(mesh) {
+        on[mesh.faces[f][k] as usize] = true;
+        on[mesh.faces[f][(k + 1) % 3] as usize] = true;
+    }
+    on
 }

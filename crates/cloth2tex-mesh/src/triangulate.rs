@@ -70,6 +70,25 @@ impl Rings {
     fn all(&self) -> impl Iterator<Item = &Vec<Vec2>> {
         std::iter::once(&self.outer).chain(self.holes.iter())
     }
+    /// A point where two ring edges cross, if any do.
+    fn self_intersection(&self) -> Option<Vec2> {
+        let edges: Vec<(Vec2, Vec2)> =
+            self.all().flat_map(|r| (0..r.len()).map(move |i| (r[i], r[(i + 1) % r.len()]))).collect();
+        for i in 0..edges.len() {
+            for j in i + 1..edges.len() {
+                let ((a, b), (c, d)) = (edges[i], edges[j]);
+                if a == d || b == c || a == c || b == d {
+                    continue;
+                }
+                let side = |p: Vec2, q: Vec2, r: Vec2| (q - p).perp_dot(r - p);
+                if side(a, b, c) * side(a, b, d) < 0.0 && side(c, d, a) * side(c, d, b) < 0.0 {
+                    return Some((a + b) * 0.5);
+                }
+            }
+        }
+        None
+    }
+
     fn distance(&self, q: Vec2) -> f32 {
         self.all()
             .flat_map(|r| (0..r.len()).map(move |i| segment_distance(q, r[i], r[(i + 1) % r.len()])))
@@ -86,6 +105,12 @@ pub fn triangulate(outline: &PanelOutline, h: f32) -> Result<PanelMesh, Error> {
         .map(|lp| sample_loop(lp, h).into_iter().map(|(q, _, _)| q).collect())
         .collect();
     let rings = Rings { outer: outer.iter().map(|(q, _, _)| *q).collect(), holes };
+    if let Some(q) = rings.self_intersection() {
+        return Err(Error::Mesh(format!(
+            "the panel outline crosses itself near ({:.3}, {:.3}) m: check the shape parameters",
+            q.x, q.y
+        )));
+    }
 
     let mut points: Vec<Vec2> = rings.outer.clone();
     let mut keys: Vec<Option<BoundaryKey>> = outer.iter().map(|(_, k, _)| Some(*k)).collect();
@@ -120,10 +145,12 @@ pub fn triangulate(outline: &PanelOutline, h: f32) -> Result<PanelMesh, Error> {
         }
     }
 
-    let triangles = delaunay(&points, &ring_ranges, &rings)?;
-    let keep = |q: Vec2| rings.contains(q) && rings.distance(q) > 0.3 * h;
+    let triangles = delaunay(&points, &ring_ranges)?;
+    // Only points that start near the outline could leave it while smoothing.
+    let near: Vec<bool> = points.iter().enumerate().map(|(i, q)| i >= fixed && rings.distance(*q) < 3.0 * h).collect();
+    let keep = |i: usize, q: Vec2| !near[i] || (rings.contains(q) && rings.distance(q) > 0.3 * h);
     smooth(&mut points, &triangles, fixed, 10, keep);
-    let triangles = delaunay(&points, &ring_ranges, &rings)?;
+    let triangles = delaunay(&points, &ring_ranges)?;
     Ok(compact(PanelMesh { points, triangles, keys, on_seam }))
 }
 
@@ -143,7 +170,7 @@ fn compact(mesh: PanelMesh) -> PanelMesh {
     out
 }
 
-fn delaunay(points: &[Vec2], rings: &[(usize, usize)], shape: &Rings) -> Result<Vec<[u32; 3]>, Error> {
+fn delaunay(points: &[Vec2], rings: &[(usize, usize)]) -> Result<Vec<[u32; 3]>, Error> {
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let mut handles = Vec::with_capacity(points.len());
     for q in points {
@@ -160,13 +187,37 @@ fn delaunay(points: &[Vec2], rings: &[(usize, usize)], shape: &Rings) -> Result<
             cdt.add_constraint(handles[start + i], handles[start + (i + 1) % len]);
         }
     }
+    // Inside/outside by flood fill from the convex hull: crossing a
+    // constraint (the outline or a hole) toggles the side. Robust where a
+    // centroid test is not (flat slivers between collinear boundary samples).
+    let count = cdt.num_inner_faces() + 1;
+    let mut inside: Vec<Option<bool>> = vec![None; count];
+    let mut queue = std::collections::VecDeque::new();
+    for face in cdt.inner_faces() {
+        for e in face.adjacent_edges() {
+            if e.rev().face().is_outer() && inside[face.fix().index()].is_none() {
+                inside[face.fix().index()] = Some(e.is_constraint_edge());
+                queue.push_back(face.fix());
+            }
+        }
+    }
+    while let Some(f) = queue.pop_front() {
+        let state = inside[f.index()].expect("queued faces are labelled");
+        for e in cdt.face(f).adjacent_edges() {
+            if let Some(n) = e.rev().face().as_inner() {
+                if inside[n.fix().index()].is_none() {
+                    inside[n.fix().index()] = Some(state ^ e.is_constraint_edge());
+                    queue.push_back(n.fix());
+                }
+            }
+        }
+    }
     let mut out = Vec::new();
     for face in cdt.inner_faces() {
-        let v = face.vertices().map(|v| v.fix().index() as u32);
-        let c = v.iter().map(|&i| points[i as usize]).sum::<Vec2>() / 3.0;
-        if !shape.contains(c) {
+        if inside[face.fix().index()] != Some(true) {
             continue;
         }
+        let v = face.vertices().map(|v| v.fix().index() as u32);
         let [a, b, d] = v.map(|i| points[i as usize]);
         let area = (b - a).perp_dot(d - a);
         out.push(if area > 0.0 { v } else { [v[0], v[2], v[1]] });
@@ -174,14 +225,14 @@ fn delaunay(points: &[Vec2], rings: &[(usize, usize)], shape: &Rings) -> Result<
     Ok(out)
 }
 
-/// Moves free vertices halfway to the mean of their neighbours, where the
-/// new place passes `keep`.
+/// Moves free vertices halfway to the mean of their neighbours, where
+/// `keep(vertex, new_place)` allows it.
 fn smooth(
     points: &mut [Vec2],
     triangles: &[[u32; 3]],
     fixed: usize,
     iterations: usize,
-    keep: impl Fn(Vec2) -> bool,
+    keep: impl Fn(usize, Vec2) -> bool,
 ) {
     let mut nbrs = vec![Vec::new(); points.len()];
     for t in triangles {
@@ -203,7 +254,7 @@ fn smooth(
             }
             let mean = nbrs[i].iter().map(|&j| snapshot[j]).sum::<Vec2>() / nbrs[i].len() as f32;
             let moved = snapshot[i].lerp(mean, 0.5);
-            if keep(moved) {
+            if keep(i, moved) {
                 points[i] = moved;
             }
         }

@@ -55,6 +55,7 @@ pub fn read(path: &Path) -> Result<Mesh, Error> {
     if mesh.faces.is_empty() {
         return Err(Error::format(path, "the OBJ has no faces"));
     }
+    restore_file_order(path, &mut mesh)?;
     let bad = |idx: &[[u32; 3]], n: usize| idx.iter().flatten().any(|&i| i as usize >= n);
     if bad(&mesh.faces, mesh.positions.len()) || bad(&mesh.face_uvs, mesh.uvs.len()) {
         return Err(Error::format(path, "a face refers to a vertex that does not exist"));
@@ -63,4 +64,37 @@ pub fn read(path: &Path) -> Result<Mesh, Error> {
         return Err(Error::format(path, "a vertex position is not a finite number"));
     }
     Ok(mesh)
+}
+
+/// tobj numbers vertices in order of first use; landmark files number them
+/// in the order of the file's `v` lines. Puts positions back in file order
+/// (matching exact coordinates) so that vertex indices mean what users expect.
+fn restore_file_order(path: &Path, mesh: &mut Mesh) -> Result<(), Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut file_positions = Vec::new();
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        if it.next() == Some("v") {
+            let c: Vec<f32> = it.take(3).filter_map(|x| x.parse().ok()).collect();
+            if c.len() != 3 {
+                return Err(Error::format(path, format!("bad vertex line `{line}`")));
+            }
+            file_positions.push(Vec3::new(c[0], c[1], c[2]));
+        }
+    }
+    let key = |p: Vec3| p.to_array().map(f32::to_bits);
+    let mut slots: std::collections::HashMap<[u32; 3], std::collections::VecDeque<u32>> = Default::default();
+    for (i, p) in file_positions.iter().enumerate() {
+        slots.entry(key(*p)).or_default().push_back(i as u32);
+    }
+    let mut remap = Vec::with_capacity(mesh.positions.len());
+    for p in &mesh.positions {
+        let slot = slots.get_mut(&key(*p)).and_then(|q| q.pop_front());
+        remap.push(slot.ok_or_else(|| Error::format(path, "vertex positions could not be matched to the file"))?);
+    }
+    for f in &mut mesh.faces {
+        *f = f.map(|i| remap[i as usize]);
+    }
+    mesh.positions = file_positions;
+    Ok(())
 }
