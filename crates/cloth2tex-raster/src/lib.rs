@@ -1,10 +1,15 @@
 //! Rasterisation for cloth2tex: the camera convention shared by every
-//! stage, a plain (non-differentiable) antialiased renderer for previews
-//! and catalog-style images, and small 2D drawing helpers.
+//! stage; differentiable primitives as burn custom ops (`rasterize`,
+//! `interpolate`, `texture`, `soft_silhouette`) with their own backward
+//! passes; a plain antialiased renderer for previews and catalog-style
+//! images; and small 2D drawing helpers.
 
+pub mod api;
 pub mod camera;
 pub mod draw;
+pub mod ops;
 pub mod render;
 
-pub use camera::OrthoCamera;
+pub use api::{interpolate, rasterize, soft_silhouette, texture, Raster};
+pub use camera::{OrthoCamera, PerspectiveCamera, Projection};
 pub use render::{render, Material, RenderOptions};

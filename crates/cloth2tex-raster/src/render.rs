@@ -5,7 +5,8 @@ use cloth2tex_mesh::Mesh;
 use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
 
-use crate::camera::OrthoCamera;
+use crate::camera::Projection;
+use crate::ops::kernels::Bilinear;
 
 /// Surface colour of a render.
 #[derive(Clone, Copy, Debug)]
@@ -33,25 +34,22 @@ impl Default for RenderOptions<'_> {
     }
 }
 
-/// Bilinear texture lookup at `uv` (v up), clamped at the borders; RGB in [0, 1].
+/// Bilinear texture lookup at `uv` (v up), clamped at the borders; RGB in
+/// [0, 1]. The same lookup as the differentiable `texture` op.
 pub fn sample_texture(tex: &RgbaImage, uv: Vec2) -> Vec3 {
-    let (w, h) = (tex.width() as f32, tex.height() as f32);
-    let x = (uv.x * w - 0.5).clamp(0.0, w - 1.0);
-    let y = ((1.0 - uv.y) * h - 0.5).clamp(0.0, h - 1.0);
-    let (x0, y0) = (x.floor() as u32, y.floor() as u32);
-    let (x1, y1) = ((x0 + 1).min(tex.width() - 1), (y0 + 1).min(tex.height() - 1));
-    let (fx, fy) = (x - x0 as f32, y - y0 as f32);
-    let px = |x, y| {
-        let p = tex.get_pixel(x, y);
-        Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 255.0
-    };
-    px(x0, y0).lerp(px(x1, y0), fx).lerp(px(x0, y1).lerp(px(x1, y1), fx), fy)
+    let (w, h) = (tex.width() as usize, tex.height() as usize);
+    let s = Bilinear::at(uv, w, h);
+    s.texels.iter().zip(s.weights()).fold(Vec3::ZERO, |acc, (&t, wgt)| {
+        let p = tex.get_pixel((t % w) as u32, (t / w) as u32);
+        acc + Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) * (wgt / 255.0)
+    })
 }
 
 /// Renders `mesh` seen by `cam`.
-pub fn render(mesh: &Mesh, cam: &OrthoCamera, opts: &RenderOptions) -> RgbaImage {
+pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaImage {
     let ss = opts.supersample.max(1);
-    let (w, h) = ((cam.width * ss) as usize, (cam.height * ss) as usize);
+    let (cw, ch) = cam.size();
+    let (w, h) = ((cw * ss) as usize, (ch * ss) as usize);
     let mut depth = vec![f32::INFINITY; w * h];
     let mut hit = vec![(u32::MAX, 0f32, 0f32); w * h];
     let projected: Vec<Vec3> = mesh
@@ -111,9 +109,9 @@ pub fn render(mesh: &Mesh, cam: &OrthoCamera, opts: &RenderOptions) -> RgbaImage
             }
         }
     };
-    let mut out = RgbaImage::new(cam.width, cam.height);
-    for py in 0..cam.height as usize {
-        for px in 0..cam.width as usize {
+    let mut out = RgbaImage::new(cw, ch);
+    for py in 0..ch as usize {
+        for px in 0..cw as usize {
             let (mut sum, mut covered) = (Vec3::ZERO, 0u32);
             for sy in 0..ss as usize {
                 for sx in 0..ss as usize {

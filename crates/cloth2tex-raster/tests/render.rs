@@ -2,7 +2,7 @@
 
 use cloth2tex_mesh::{Mesh, Panel};
 use cloth2tex_raster::render::sample_texture;
-use cloth2tex_raster::{render, Material, OrthoCamera, RenderOptions};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
 use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
 
@@ -72,4 +72,30 @@ fn texture_sampling_is_exact_at_texel_centres() {
     // Half-way between two texel centres is their mean.
     let c = sample_texture(&tex, Vec2::new(1.0 / 4.0, 1.0 - 0.5 / 3.0)) * 255.0;
     assert!((c.x - 30.0).abs() < 1e-3);
+}
+
+#[test]
+fn tensor_projection_matches_point_projection_for_both_camera_kinds() {
+    use burn::tensor::{Device, Tensor, TensorData};
+    use cloth2tex_raster::PerspectiveCamera;
+    let pts = [Vec3::new(0.2, 0.1, 0.05), Vec3::new(-0.3, -0.2, -0.1), Vec3::new(0.0, 0.4, 0.2)];
+    let data: Vec<f32> = pts.iter().flat_map(|p| p.to_array()).collect();
+    let ortho = OrthoCamera { view: Panel::Back, centre: Vec2::new(0.05, -0.1), scale: 300.0, width: 200, height: 100 };
+    let persp = PerspectiveCamera { view: Panel::Front, centre: Vec2::new(0.05, -0.1), distance: 2.5, focal: 600.0, width: 200, height: 100 };
+    let cams: [&dyn Fn(Tensor<2>) -> Tensor<2>; 2] = [&|t| ortho.project_tensor(t), &|t| persp.project_tensor(t)];
+    let points: [&dyn Fn(Vec3) -> Vec3; 2] = [&|p| ortho.project(p), &|p| persp.project(p)];
+    for (tensor_fn, point_fn) in cams.iter().zip(points) {
+        let t = Tensor::<2>::from_data(TensorData::new(data.clone(), [3, 3]), &Device::flex());
+        let out = tensor_fn(t).into_data().convert::<f32>().try_to_vec::<f32>().unwrap();
+        for (i, p) in pts.iter().enumerate() {
+            let q = point_fn(*p);
+            for k in 0..3 {
+                assert!((out[3 * i + k] - q[k]).abs() < 1e-3, "point {i} axis {k}: {} vs {}", out[3 * i + k], q[k]);
+            }
+        }
+    }
+    // Perspective: nearer points spread out more.
+    let near = persp.project(Vec3::new(0.3, 0.0, 0.5)).x - 100.0;
+    let far = persp.project(Vec3::new(0.3, 0.0, -0.5)).x - 100.0;
+    assert!(near > far);
 }
