@@ -109,3 +109,13 @@ fn bench_templates_prints_figures() {
     assert!(v["total_ms"].as_f64().unwrap() > 0.0);
     assert!(v["templates"]["hoodie_ms"].as_f64().is_some());
 }
+
+#[test]
+fn bench_raster_prints_the_four_figures() {
+    let out = run(&["bench", "raster", "--runs", "1", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["soft_silhouette_256_fwd_bwd_ms", "soft_silhouette_512_fwd_bwd_ms", "raster_texture_512_fwd_bwd_ms", "render_512_ms"] {
+        assert!(v[key].as_f64().is_some_and(|ms| ms > 0.0), "missing {key} in {v}");
+    }
+}

@@ -1,7 +1,7 @@
 //! `cloth2tex`: the command line. It parses arguments and calls the
 //! library crates; every failure is one line on stderr and a non-zero exit.
 
-mod bench_cmd;
+mod bench;
 mod output;
 mod pictures;
 mod templates_cmd;
@@ -25,14 +25,14 @@ enum Command {
     Templates(templates_cmd::TemplatesCommand),
     /// Benchmarks that print measured figures.
     #[command(subcommand)]
-    Bench(bench_cmd::BenchCommand),
+    Bench(bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Templates(cmd) => templates_cmd::run(cmd),
-        Command::Bench(cmd) => bench_cmd::run(cmd),
+        Command::Bench(cmd) => bench::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

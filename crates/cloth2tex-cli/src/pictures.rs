@@ -47,14 +47,6 @@ pub fn uv_layout(t: &Template, size: u32) -> RgbaImage {
     img
 }
 
-/// A two-tone checkerboard texture (shows UV stretching in previews).
-pub fn checker(size: u32, cells: u32) -> RgbaImage {
-    RgbaImage::from_fn(size, size, |x, y| {
-        let odd = (x * cells / size + y * cells / size) % 2 == 1;
-        if odd { Rgba([236, 236, 236, 255]) } else { Rgba([150, 170, 200, 255]) }
-    })
-}
-
 /// Front and back views side by side, shaded, on white.
 pub fn preview(mesh: &Mesh, texture: &RgbaImage, size: u32) -> RgbaImage {
     let (lo, hi) = mesh.bounds();

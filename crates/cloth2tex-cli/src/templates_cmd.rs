@@ -134,7 +134,7 @@ fn list(json: bool, vertices: usize) -> Result<()> {
 }
 
 fn export(t: &Template, out: &Path, format: Format) -> Result<()> {
-    let texture = pictures::checker(1024, 32);
+    let texture = cloth2tex_raster::draw::checker_texture(1024, 32);
     staged(out, |dir| {
         let save = |img: &image::RgbaImage, name: &str| {
             let path = dir.join(name);

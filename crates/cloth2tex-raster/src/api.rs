@@ -14,31 +14,38 @@ pub struct Raster {
     /// Barycentric coordinates of each pixel centre in its face, `[H, W, 3]`
     /// (zero on background); differentiable with respect to positions.
     pub bary: Tensor<3>,
-    /// Depth of the visible surface, `[H, W]` (+inf on background); not differentiable.
-    pub depth: Tensor<2>,
     /// 1 where a face covers the pixel, else 0, `[H, W]`.
     pub mask: Tensor<2>,
+    positions: Tensor<2>,
+    faces: Tensor<2, Int>,
+}
+
+impl Raster {
+    /// Depth of the visible surface per pixel, `[H, W]` (0 on background;
+    /// see `mask`), interpolated from the vertices: differentiable.
+    pub fn depth(&self) -> Tensor<2> {
+        let [h, w, _] = self.bary.dims();
+        interpolate(self.positions.clone(), self.faces.clone(), self).slice([0..h, 0..w, 2..3]).reshape([h, w])
+    }
 }
 
 /// Rasterises `faces` (`[F, 3]`) of vertices at `positions` (`[V, 3]`:
 /// pixel x, pixel y, depth, as a camera's `project_tensor` gives them) into
 /// a `height` x `width` image with a z-buffer.
 pub fn rasterize(positions: Tensor<2>, faces: Tensor<2, Int>, height: usize, width: usize) -> Raster {
-    let hard = Tensor::<3>::from_dispatch(<Dispatch as RasterBackend>::raster_hard(
+    let face_ids = Tensor::<2, Int>::from_dispatch(<Dispatch as RasterBackend>::raster_faces(
         positions.clone().into_dispatch(),
         faces.clone().into_dispatch(),
         height,
         width,
     ));
-    let face_ids: Tensor<2, Int> = hard.clone().slice([0..height, 0..width, 0..1]).reshape([height, width]).int();
-    let depth = hard.slice([0..height, 0..width, 1..2]).reshape([height, width]);
     let mask = face_ids.clone().greater_equal_elem(0).float();
     let bary = Tensor::<3>::from_dispatch(<Dispatch as RasterBackend>::raster_bary(
-        positions.into_dispatch(),
-        faces.into_dispatch(),
+        positions.clone().into_dispatch(),
+        faces.clone().into_dispatch(),
         face_ids.clone().into_dispatch(),
     ));
-    Raster { face_ids, bary, depth, mask }
+    Raster { face_ids, bary, mask, positions, faces }
 }
 
 /// Interpolates `attributes` (`[A, C]`, indexed per face corner by

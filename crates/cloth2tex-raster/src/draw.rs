@@ -55,3 +55,12 @@ pub fn line(img: &mut RgbaImage, p: Vec2, q: Vec2, width: f32, c: Rgba<u8>) {
 pub fn disk(img: &mut RgbaImage, centre: Vec2, radius: f32, c: Rgba<u8>) {
     line(img, centre, centre, 2.0 * radius, c);
 }
+
+/// A two-tone checkerboard texture with `cells` squares per side (shows UV
+/// stretching in previews).
+pub fn checker_texture(size: u32, cells: u32) -> RgbaImage {
+    RgbaImage::from_fn(size, size, |x, y| {
+        let odd = (x * cells / size + y * cells / size) % 2 == 1;
+        if odd { Rgba([236, 236, 236, 255]) } else { Rgba([150, 170, 200, 255]) }
+    })
+}

@@ -8,6 +8,7 @@ use burn::backend::autodiff::Autodiff;
 use burn::backend::tensor::{FloatTensor, IntTensor};
 use burn::backend::{AutodiffBackend, Backend, TensorMetadata};
 
+
 use super::host::{faces, float_tensor, floats, ints, points};
 use super::{kernels, RasterBackend};
 
@@ -107,8 +108,8 @@ impl<B: Backend> Backward<B, 1> for SilhouetteBackward {
 }
 
 impl<B: RasterBackend, C: CheckpointStrategy> RasterBackend for Autodiff<B, C> {
-    fn raster_hard(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> FloatTensor<Self> {
-        Self::from_inner(B::raster_hard(Self::inner(p), f, h, w))
+    fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
+        B::raster_faces(Self::inner(p), f, h, w)
     }
 
     fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {

@@ -10,13 +10,13 @@ use glam::Vec3;
 pub fn floats<B: Backend>(t: FloatTensor<B>) -> (Vec<f32>, Vec<usize>) {
     let shape = t.shape().to_vec();
     let data = read_sync(B::float_into_data(t)).expect("read float tensor");
-    (data.convert::<f32>().try_to_vec::<f32>().expect("f32 data"), shape)
+    (data.try_into_vec_as::<f32>().expect("f32 data"), shape)
 }
 
 /// Reads an int tensor into a vector.
 pub fn ints<B: Backend>(t: IntTensor<B>) -> Vec<i64> {
     let data = read_sync(B::int_into_data(t)).expect("read int tensor");
-    data.convert::<i64>().try_to_vec::<i64>().expect("i64 data")
+    data.try_into_vec_as::<i64>().expect("i64 data")
 }
 
 /// Reads `[F, 3]` face indices.

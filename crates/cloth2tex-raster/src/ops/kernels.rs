@@ -15,39 +15,98 @@ fn cross(u: Vec2, v: Vec2) -> f32 {
     u.perp_dot(v)
 }
 
-/// Per pixel, the visible face (or `BACKGROUND`) and its depth (+inf where none).
+/// Runs `body(item, accumulator)` for items `0..n` split into a few
+/// parallel chunks, each summing into its own zeroed buffer of `len` floats,
+/// and returns the total (scatter-adds without locks).
+fn par_accumulate(n: usize, len: usize, body: impl Fn(usize, &mut [f32]) + Sync) -> Vec<f32> {
+    let parts = rayon::current_num_threads().max(1);
+    let chunk = n.div_ceil(parts).max(1);
+    (0..parts)
+        .into_par_iter()
+        .map(|p| {
+            let mut acc = vec![0f32; len];
+            for i in p * chunk..((p + 1) * chunk).min(n) {
+                body(i, &mut acc);
+            }
+            acc
+        })
+        .reduce(
+            || vec![0f32; len],
+            |mut a, b| {
+                a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+                a
+            },
+        )
+}
+
+/// Fills `out` (items of `stride` floats) in parallel blocks: `body(item, slot)`.
+fn par_items(out: &mut [f32], stride: usize, body: impl Fn(usize, &mut [f32]) + Sync) {
+    const BLOCK: usize = 2048;
+    out.par_chunks_mut(BLOCK * stride).enumerate().for_each(|(b, block)| {
+        for (j, slot) in block.chunks_mut(stride).enumerate() {
+            body(b * BLOCK + j, slot);
+        }
+    });
+}
+
+/// Rows per band when work is split across threads by image rows.
+const BAND: usize = 16;
+
+/// Per pixel, the visible face (or `BACKGROUND`) and its depth (+inf where
+/// none). Faces are binned into bands of rows that threads fill in parallel.
 pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec<i64>, Vec<f32>) {
-    let mut depth = vec![f32::INFINITY; h * w];
-    let mut face = vec![BACKGROUND; h * w];
+    let bands = h.div_ceil(BAND);
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
     for (f, t) in faces.iter().enumerate() {
         let [a, b, c] = t.map(|i| pix[i as usize]);
-        let area = cross((b - a).truncate(), (c - a).truncate());
-        if area.abs() < 1e-12 || !area.is_finite() {
+        let (lo, hi) = (a.y.min(b.y).min(c.y), a.y.max(b.y).max(c.y));
+        if !(lo.is_finite() && hi.is_finite()) || hi < 0.0 || lo > h as f32 {
             continue;
         }
-        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
-        let x0 = (lo.x - 0.5).ceil().max(0.0) as i64;
-        let y0 = (lo.y - 0.5).ceil().max(0.0) as i64;
-        let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
-        let y1 = ((hi.y - 0.5).floor() as i64).min(h as i64 - 1);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let w0 = cross(b.truncate() - q, c.truncate() - q) / area;
-                let w1 = cross(c.truncate() - q, a.truncate() - q) / area;
-                let w2 = 1.0 - w0 - w1;
-                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                    continue;
-                }
-                let z = w0 * a.z + w1 * b.z + w2 * c.z;
-                let i = y as usize * w + x as usize;
-                if z < depth[i] {
-                    depth[i] = z;
-                    face[i] = f as i64;
-                }
-            }
+        let (b0, b1) = ((lo.max(0.0) as usize) / BAND, ((hi.max(0.0) as usize) / BAND).min(bands - 1));
+        for bin in &mut bins[b0..=b1] {
+            bin.push(f as u32);
         }
     }
+    let mut depth = vec![f32::INFINITY; h * w];
+    let mut face = vec![BACKGROUND; h * w];
+    depth
+        .par_chunks_mut(BAND * w)
+        .zip(face.par_chunks_mut(BAND * w))
+        .zip(bins.par_iter())
+        .enumerate()
+        .for_each(|(band, ((depth, face), bin))| {
+            let (row0, rows) = (band * BAND, depth.len() / w);
+            for &f in bin {
+                let [a, b, c] = faces[f as usize].map(|i| pix[i as usize]);
+                let area = cross((b - a).truncate(), (c - a).truncate());
+                if area.abs() < 1e-12 || !area.is_finite() {
+                    continue;
+                }
+                let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+                let x0 = (lo.x - 0.5).ceil().max(0.0) as i64;
+                let y0 = ((lo.y - 0.5).ceil().max(0.0) as i64).max(row0 as i64);
+                let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
+                let y1 = ((hi.y - 0.5).floor() as i64).min((row0 + rows) as i64 - 1);
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                        let w0 = cross(b.truncate() - q, c.truncate() - q) / area;
+                        let w1 = cross(c.truncate() - q, a.truncate() - q) / area;
+                        let w2 = 1.0 - w0 - w1;
+                        if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                            continue;
+                        }
+                        let z = w0 * a.z + w1 * b.z + w2 * c.z;
+                        let i = (y as usize - row0) * w + x as usize;
+                        if z < depth[i] {
+                            depth[i] = z;
+                            face[i] = f as i64;
+                        }
+                    }
+                }
+            }
+        });
     (face, depth)
 }
 
@@ -68,33 +127,31 @@ fn corners(pix: &[Vec3], face: [u32; 3]) -> [Vec2; 3] {
 /// Barycentric coordinates (3 per pixel) of each covered pixel centre.
 pub fn bary_forward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usize) -> Vec<f32> {
     let mut out = vec![0f32; face_ids.len() * 3];
-    for (i, &f) in face_ids.iter().enumerate() {
+    par_items(&mut out, 3, |i, slot| {
+        let f = face_ids[i];
         if f < 0 {
-            continue;
+            return;
         }
         let [a, b, c] = corners(pix, faces[f as usize]);
         let (e, area) = edges(centre(i, w), a, b, c);
         for k in 0..3 {
-            out[3 * i + k] = e[k] / area;
+            slot[k] = e[k] / area;
         }
-    }
+    });
     out
 }
 
 /// Gradient of `bary_forward` with respect to the vertex positions (x, y;
 /// depth gets none), given the gradient of its output.
 pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usize, grad: &[f32]) -> Vec<f32> {
-    let mut out = vec![0f32; pix.len() * 3];
     // d cross(u, v) / du = (v.y, -v.x); / dv = (-u.y, u.x).
     let du = |v: Vec2| Vec2::new(v.y, -v.x);
     let dv = |u: Vec2| Vec2::new(-u.y, u.x);
-    for (i, &f) in face_ids.iter().enumerate() {
-        if f < 0 {
-            continue;
-        }
+    par_accumulate(face_ids.len(), pix.len() * 3, |i, out| {
+        let f = face_ids[i];
         let g = [grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]];
-        if g == [0.0; 3] {
-            continue;
+        if f < 0 || g == [0.0; 3] {
+            return;
         }
         let t = faces[f as usize];
         let [a, b, c] = corners(pix, t);
@@ -102,11 +159,7 @@ pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usiz
         let (e, area) = edges(q, a, b, c);
         let (qa, qb, qc) = (a - q, b - q, c - q);
         // dE_k / d(a, b, c).
-        let de = [
-            [Vec2::ZERO, du(qc), dv(qb)],
-            [dv(qc), Vec2::ZERO, du(qa)],
-            [du(qb), dv(qa), Vec2::ZERO],
-        ];
+        let de = [[Vec2::ZERO, du(qc), dv(qb)], [dv(qc), Vec2::ZERO, du(qa)], [du(qb), dv(qa), Vec2::ZERO]];
         let darea: [Vec2; 3] = std::array::from_fn(|v| de[0][v] + de[1][v] + de[2][v]);
         for v in 0..3 {
             let mut acc = Vec2::ZERO;
@@ -117,25 +170,25 @@ pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usiz
             out[o] += acc.x;
             out[o + 1] += acc.y;
         }
-    }
-    out
+    })
 }
 
 /// Per-pixel attributes: `attr` is `[A, C]`, `attr_faces` indexes it per face corner.
 pub fn interpolate_forward(attr: &[f32], c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Vec<f32> {
     let mut out = vec![0f32; face_ids.len() * c];
-    for (i, &f) in face_ids.iter().enumerate() {
+    par_items(&mut out, c, |i, px| {
+        let f = face_ids[i];
         if f < 0 {
-            continue;
+            return;
         }
         let t = attr_faces[f as usize];
         for k in 0..3 {
             let (b, base) = (bary[3 * i + k], t[k] as usize * c);
             for ch in 0..c {
-                out[i * c + ch] += b * attr[base + ch];
+                px[ch] += b * attr[base + ch];
             }
         }
-    }
+    });
     out
 }
 
@@ -148,24 +201,31 @@ pub fn interpolate_backward(
     bary: &[f32],
     grad: &[f32],
 ) -> (Vec<f32>, Vec<f32>) {
-    let mut g_attr = vec![0f32; attr.len()];
-    let mut g_bary = vec![0f32; bary.len()];
-    for (i, &f) in face_ids.iter().enumerate() {
+    let g_attr = par_accumulate(face_ids.len(), attr.len(), |i, g_attr| {
+        let f = face_ids[i];
         if f < 0 {
-            continue;
+            return;
         }
         let t = attr_faces[f as usize];
         for k in 0..3 {
             let (b, base) = (bary[3 * i + k], t[k] as usize * c);
-            let mut dot = 0.0;
             for ch in 0..c {
-                let g = grad[i * c + ch];
-                g_attr[base + ch] += b * g;
-                dot += attr[base + ch] * g;
+                g_attr[base + ch] += b * grad[i * c + ch];
             }
-            g_bary[3 * i + k] = dot;
         }
-    }
+    });
+    let mut g_bary = vec![0f32; bary.len()];
+    par_items(&mut g_bary, 3, |i, gb| {
+        let f = face_ids[i];
+        if f < 0 {
+            return;
+        }
+        let t = attr_faces[f as usize];
+        for k in 0..3 {
+            let base = t[k] as usize * c;
+            gb[k] = (0..c).map(|ch| attr[base + ch] * grad[i * c + ch]).sum();
+        }
+    });
     (g_attr, g_bary)
 }
 
@@ -184,15 +244,20 @@ pub struct Bilinear {
 
 impl Bilinear {
     /// The lookup at `uv` in a `tw` x `th` texture.
+    #[inline]
     pub fn at(uv: Vec2, tw: usize, th: usize) -> Self {
-        let axis = |t: f32, n: usize, scale: f32| {
-            let raw = t * n as f32 - 0.5;
-            let inside = raw > 0.0 && raw < (n - 1) as f32;
-            let x = raw.clamp(0.0, (n - 1) as f32);
-            let i0 = (x.floor() as usize).min(n.saturating_sub(2));
+        #[inline(always)]
+        fn axis(t: f32, n: usize, scale: f32) -> (usize, usize, f32, f32) {
+            // Signed conversions only: unsigned ones cost several instructions.
+            let last = (n as i32 - 1) as f32;
+            let raw = t * (n as i32) as f32 - 0.5;
+            let x = raw.clamp(0.0, last);
+            // x >= 0, so truncation is floor (and avoids a libm call).
+            let i0 = (x as i32).min(n as i32 - 2).max(0) as usize;
             let i1 = (i0 + 1).min(n - 1);
-            (i0, i1, x - i0 as f32, if inside { scale * n as f32 } else { 0.0 })
-        };
+            let slope = if raw > 0.0 && raw < last { scale * (n as i32) as f32 } else { 0.0 };
+            (i0, i1, x - i0 as i32 as f32, slope)
+        }
         let (x0, x1, fx, dx) = axis(uv.x, tw, 1.0);
         let (y0, y1, fy, dy) = axis(1.0 - uv.y, th, -1.0);
         Bilinear {
@@ -211,41 +276,53 @@ impl Bilinear {
 
 /// Bilinear sampling of `tex` (`[th, tw, c]`) at `uv` (`[n, 2]`) -> `[n, c]`.
 pub fn texture_forward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) -> Vec<f32> {
-    let n = uv.len() / 2;
-    let mut out = vec![0f32; n * c];
-    for i in 0..n {
+    let mut out = vec![0f32; uv.len() / 2 * c];
+    par_items(&mut out, c, |i, px| {
         let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
-        for (t, wgt) in s.texels.iter().zip(s.weights()) {
-            for ch in 0..c {
-                out[i * c + ch] += wgt * tex[t * c + ch];
+        for (&t, wgt) in s.texels.iter().zip(s.weights()) {
+            for (o, v) in px.iter_mut().zip(&tex[t * c..t * c + c]) {
+                *o += wgt * v;
             }
         }
-    }
+    });
     out
 }
 
-/// Gradients of `texture_forward` for the texture and the UVs.
+/// Gradients of `texture_forward` for the texture and the UVs. Pixels with
+/// a zero output gradient (background under a mask) are skipped.
 pub fn texture_backward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32], grad: &[f32]) -> (Vec<f32>, Vec<f32>) {
     let n = uv.len() / 2;
-    let mut g_tex = vec![0f32; tex.len()];
+    let silent = |i: usize| grad[i * c..(i + 1) * c].iter().all(|&g| g == 0.0);
+    let g_tex = par_accumulate(n, tex.len(), |i, g_tex| {
+        if silent(i) {
+            return;
+        }
+        let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
+        let g = &grad[i * c..(i + 1) * c];
+        for (&t, wgt) in s.texels.iter().zip(s.weights()) {
+            for (o, v) in g_tex[t * c..t * c + c].iter_mut().zip(g) {
+                *o += wgt * v;
+            }
+        }
+    });
     let mut g_uv = vec![0f32; uv.len()];
-    for i in 0..n {
+    par_items(&mut g_uv, 2, |i, gu| {
+        if silent(i) {
+            return;
+        }
         let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
         let [t00, t10, t01, t11] = s.texels;
         let Vec2 { x: fx, y: fy } = s.frac;
         let (mut du, mut dv) = (0.0, 0.0);
         for ch in 0..c {
             let g = grad[i * c + ch];
-            for (t, wgt) in s.texels.iter().zip(s.weights()) {
-                g_tex[t * c + ch] += wgt * g;
-            }
             let v = |t: usize| tex[t * c + ch];
             du += g * ((1.0 - fy) * (v(t10) - v(t00)) + fy * (v(t11) - v(t01)));
             dv += g * ((1.0 - fx) * (v(t01) - v(t00)) + fx * (v(t11) - v(t10)));
         }
-        g_uv[2 * i] = du * s.dfrac.x;
-        g_uv[2 * i + 1] = dv * s.dfrac.y;
-    }
+        gu[0] = du * s.dfrac.x;
+        gu[1] = dv * s.dfrac.y;
+    });
     (g_tex, g_uv)
 }
 
@@ -259,22 +336,36 @@ pub fn soft_cutoff(sigma: f32) -> f32 {
 /// The smallest `1 - D` used, so that logs and divisions stay finite.
 const MIN_OPEN: f32 = 1e-6;
 
-/// Signed squared distance of `q` to a triangle's border and the closest
-/// border point's edge: (s * d^2, edge k, position t along it).
-fn signed_distance(q: Vec2, tri: [Vec2; 3]) -> (f32, usize, f32) {
-    let (e, area) = edges(q, tri[0], tri[1], tri[2]);
-    let inside = e.iter().all(|&x| x * area.signum() >= 0.0);
-    let mut best = (f32::INFINITY, 0, 0.0);
-    for k in 0..3 {
-        let (p0, p1) = (tri[k], tri[(k + 1) % 3]);
-        let d = p1 - p0;
-        let t = ((q - p0).dot(d) / d.length_squared().max(1e-20)).clamp(0.0, 1.0);
-        let dist2 = (q - (p0 + d * t)).length_squared();
-        if dist2 < best.0 {
-            best = (dist2, k, t);
-        }
+/// A projected triangle prepared for distance queries.
+struct SoftFace {
+    p: [Vec2; 3],
+    d: [Vec2; 3],
+    inv_len2: [f32; 3],
+    orient: f32,
+}
+
+impl SoftFace {
+    fn new(p: [Vec2; 3]) -> Self {
+        let d = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+        SoftFace { p, d, inv_len2: d.map(|e| 1.0 / e.length_squared().max(1e-20)), orient: cross(d[0], -d[2]).signum() }
     }
-    (if inside { best.0 } else { -best.0 }, best.1, best.2)
+
+    /// Signed squared distance of `q` to the border (+ inside) and the
+    /// closest border point: (s * d^2, edge k, position t along it).
+    fn signed_distance(&self, q: Vec2) -> (f32, usize, f32) {
+        let mut best = (f32::INFINITY, 0, 0.0);
+        let mut inside = true;
+        for k in 0..3 {
+            let w = q - self.p[k];
+            inside &= cross(self.d[k], w) * self.orient >= 0.0;
+            let t = (w.dot(self.d[k]) * self.inv_len2[k]).clamp(0.0, 1.0);
+            let dist2 = (w - self.d[k] * t).length_squared();
+            if dist2 < best.0 {
+                best = (dist2, k, t);
+            }
+        }
+        (if inside { best.0 } else { -best.0 }, best.1, best.2)
+    }
 }
 
 fn sigmoid(x: f32) -> f32 {
@@ -296,27 +387,64 @@ fn pixel_box(tri: [Vec2; 3], r: f32, h: usize, w: usize) -> Option<(usize, usize
 }
 
 /// Calls `visit(pixel index, signed d^2, edge, t)` for every pixel within
-/// the cut-off of face `tri`.
-fn for_near_pixels(tri: [Vec2; 3], sigma: f32, h: usize, w: usize, mut visit: impl FnMut(usize, f32, usize, f32)) {
+/// the cut-off of face `tri`, except those `skip` marks.
+fn for_near_pixels(
+    tri: [Vec2; 3],
+    sigma: f32,
+    (h, w): (usize, usize),
+    skip: &[bool],
+    mut visit: impl FnMut(usize, f32, usize, f32),
+) {
     let r = soft_cutoff(sigma);
     let Some((x0, x1, y0, y1)) = pixel_box(tri, r, h, w) else { return };
+    let face = SoftFace::new(tri);
     let r2 = r * r;
     for y in y0..=y1 {
         for x in x0..=x1 {
-            let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-            let (sd, k, t) = signed_distance(q, tri);
+            let i = y * w + x;
+            if skip.get(i) == Some(&true) {
+                continue;
+            }
+            let (sd, k, t) = face.signed_distance(Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
             if sd > -r2 {
-                visit(y * w + x, sd, k, t);
+                visit(i, sd, k, t);
             }
         }
     }
 }
 
-/// Soft silhouette `A = 1 - prod_f (1 - D_f)` per pixel. Work is face-major:
-/// each face visits only the pixels within its cut-off box (the finest
-/// binning there is), and the product is accumulated as a sum of logs, so
-/// faces split across threads without ordering effects.
-pub fn soft_silhouette_forward(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32) -> Vec<f32> {
+/// Pixels deep inside the silhouette: covered by the hard raster, with every
+/// pixel within `radius` (a square window) covered too. There the soft
+/// coverage has saturated: every face within the cut-off is part of a
+/// closed surface around the pixel.
+pub fn saturated_interior(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, radius: usize) -> Vec<bool> {
+    let (face, _) = raster_hard(pix, faces, h, w);
+    let covered: Vec<bool> = face.iter().map(|&f| f >= 0).collect();
+    // Erode along rows, then along columns, with running counts of holes.
+    let erode = |src: &[bool], n: usize, len: usize, at: &dyn Fn(usize, usize) -> usize| {
+        let mut out = vec![false; src.len()];
+        for line in 0..n {
+            let mut holes = vec![0u32; len + 1];
+            for j in 0..len {
+                holes[j + 1] = holes[j] + u32::from(!src[at(line, j)]);
+            }
+            for j in 0..len {
+                let (a, b) = (j.saturating_sub(radius), (j + radius + 1).min(len));
+                out[at(line, j)] = j >= radius && j + radius < len && holes[b] == holes[a];
+            }
+        }
+        out
+    };
+    let rows = erode(&covered, h, w, &|y, x| y * w + x);
+    erode(&rows, w, h, &|x, y| y * w + x)
+}
+
+/// Window radius (pixels) beyond which coverage counts as saturated.
+fn saturation_radius(sigma: f32) -> usize {
+    soft_cutoff(sigma).ceil() as usize + 1
+}
+
+fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32, skip: &[bool]) -> Vec<f32> {
     let chunk = faces.len().div_ceil(rayon::current_num_threads().max(1) * 4).max(1);
     let log_open = faces
         .par_chunks(chunk)
@@ -324,7 +452,7 @@ pub fn soft_silhouette_forward(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: us
             || vec![0f32; h * w],
             |mut acc, part| {
                 for t in part {
-                    for_near_pixels(corners(pix, *t), sigma, h, w, |i, sd, _, _| {
+                    for_near_pixels(corners(pix, *t), sigma, (h, w), skip, |i, sd, _, _| {
                         acc[i] += (1.0 - sigmoid(sd / sigma)).max(MIN_OPEN).ln();
                     });
                 }
@@ -338,11 +466,31 @@ pub fn soft_silhouette_forward(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: us
                 a
             },
         );
-    log_open.into_iter().map(|l| 1.0 - l.exp()).collect()
+    log_open.iter().zip(skip.iter().chain(std::iter::repeat(&false))).map(|(l, &s)| if s { 1.0 } else { 1.0 - l.exp() }).collect()
+}
+
+/// Soft silhouette `A = 1 - prod_f (1 - D_f)` per pixel. Work is face-major:
+/// each face visits only the pixels within its cut-off box (the finest
+/// binning there is), and the product is accumulated as a sum of logs, so
+/// faces split across threads without ordering effects. Pixels deep inside
+/// the silhouette ([`saturated_interior`]) are set to 1 without visiting
+/// faces (and get no gradient): there `A` exceeds 0.95 (measured on the
+/// templates: tests/saturation.rs) and its gradient
+/// only reflects the mesh's own internal edges.
+pub fn soft_silhouette_forward(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32) -> Vec<f32> {
+    let skip = saturated_interior(pix, faces, h, w, saturation_radius(sigma));
+    soft_accumulate(pix, faces, h, w, sigma, &skip)
+}
+
+/// The same silhouette visiting every face at every pixel within the
+/// cut-off (no saturation shortcut): the reference for tests.
+pub fn soft_silhouette_exact(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32) -> Vec<f32> {
+    soft_accumulate(pix, faces, h, w, sigma, &[])
 }
 
 /// Gradient of `soft_silhouette_forward` for the vertex positions, from the
 /// forward output `alpha` (`1 - alpha` is the product of all `1 - D`).
+/// Pixels with `alpha` exactly 1 (saturated) are skipped.
 pub fn soft_silhouette_backward(
     pix: &[Vec3],
     faces: &[[u32; 3]],
@@ -352,15 +500,14 @@ pub fn soft_silhouette_backward(
     alpha: &[f32],
     grad: &[f32],
 ) -> Vec<f32> {
+    // Saturated pixels (alpha exactly 1) and pixels without gradient add nothing.
+    let silent: Vec<bool> = alpha.iter().zip(grad).map(|(&a, &g)| a >= 1.0 || g == 0.0).collect();
     let per_face: Vec<[Vec2; 3]> = faces
         .par_iter()
         .map(|t| {
             let tri = corners(pix, *t);
             let mut g = [Vec2::ZERO; 3];
-            for_near_pixels(tri, sigma, h, w, |i, sd, k, s| {
-                if grad[i] == 0.0 {
-                    return;
-                }
+            for_near_pixels(tri, sigma, (h, w), &silent, |i, sd, k, s| {
                 let d = sigmoid(sd / sigma);
                 let open = 1.0 - d;
                 if open < MIN_OPEN {

@@ -17,9 +17,9 @@ use host::{faces, float_tensor, floats, ints, points};
 /// faces are `[F, 3]` vertex indices.
 #[backend_extension(Autodiff, Flex, NdArray)]
 pub trait RasterBackend: Backend {
-    /// Hard raster `[H, W, 2]`: visible face id (as a float, -1 for background)
-    /// and its depth (+inf for background). Not differentiable.
-    fn raster_hard(positions: FloatTensor<Self>, faces: IntTensor<Self>, height: usize, width: usize) -> FloatTensor<Self>;
+    /// Hard raster with a z-buffer: the visible face per pixel `[H, W]`
+    /// (-1 for background). Not differentiable.
+    fn raster_faces(positions: FloatTensor<Self>, faces: IntTensor<Self>, height: usize, width: usize) -> IntTensor<Self>;
     /// Barycentric coordinates `[H, W, 3]` of each pixel centre in its face
     /// (`face_ids` `[H, W]`); differentiable with respect to `positions`.
     fn raster_bary(positions: FloatTensor<Self>, faces: IntTensor<Self>, face_ids: IntTensor<Self>) -> FloatTensor<Self>;
@@ -44,11 +44,10 @@ pub trait RasterBackend: Backend {
 pub(crate) mod cpu {
     use super::*;
 
-    pub fn raster_hard<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> FloatTensor<B> {
+    pub fn raster_faces<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> IntTensor<B> {
         let device = positions.device();
-        let (face, depth) = kernels::raster_hard(&points::<B>(positions), &faces::<B>(f), h, w);
-        let out = face.iter().zip(&depth).flat_map(|(&f, &d)| [f as f32, d]).collect();
-        float_tensor::<B>(out, &[h, w, 2], &device)
+        let (face, _) = kernels::raster_hard(&points::<B>(positions), &faces::<B>(f), h, w);
+        B::int_from_data(burn::tensor::TensorData::new(face, [h, w]), &device)
     }
 
     pub fn raster_bary<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
@@ -86,8 +85,8 @@ pub(crate) mod cpu {
 macro_rules! cpu_backend {
     ($backend:ty) => {
         impl RasterBackend for $backend {
-            fn raster_hard(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> FloatTensor<Self> {
-                cpu::raster_hard::<Self>(p, f, h, w)
+            fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
+                cpu::raster_faces::<Self>(p, f, h, w)
             }
             fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
                 cpu::raster_bary::<Self>(p, f, ids)

@@ -1,5 +1,7 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
+mod raster;
+
 use std::time::Instant;
 
 use anyhow::Result;
@@ -13,6 +15,15 @@ pub enum BenchCommand {
     Templates {
         /// Repetitions; the median is reported.
         #[arg(long, default_value_t = 3)]
+        runs: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time the differentiable raster ops and the renderer on a 16k-face template.
+    Raster {
+        /// Repetitions; the median is reported.
+        #[arg(long, default_value_t = 5)]
         runs: usize,
         /// Print one JSON object.
         #[arg(long)]
@@ -50,6 +61,20 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     println!("{n:<12} {t:8.1} ms");
                 }
                 println!("{:<12} {total:8.1} ms (target: under 2000 ms, release build)", "total");
+            }
+            Ok(())
+        }
+        BenchCommand::Raster { runs, json } => {
+            let figures = raster::run(runs)?;
+            if json {
+                let map: serde_json::Map<String, serde_json::Value> =
+                    figures.rows.iter().map(|(k, v)| (k.to_string(), (*v).into())).collect();
+                println!("{}", serde_json::Value::Object(map));
+            } else {
+                println!("{} faces, Flex backend, sigma {} px^2, median of {runs} runs:", figures.faces, raster::SIGMA);
+                for (k, v) in &figures.rows {
+                    println!("{k:<32} {v:8.2} ms");
+                }
             }
             Ok(())
         }

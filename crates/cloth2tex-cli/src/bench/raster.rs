@@ -1,0 +1,98 @@
+//! `cloth2tex bench raster`: the differentiable ops on a real template.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use burn::tensor::{Device, Int, Tensor, TensorData};
+use cloth2tex_mesh::{BuildOptions, Mesh, Panel, Template};
+use cloth2tex_raster::{interpolate, rasterize, render, soft_silhouette, texture, Material, OrthoCamera, Projection, RenderOptions};
+
+/// Sharpness of the benchmarked soft silhouette, in pixels squared.
+pub const SIGMA: f32 = 1.0;
+
+fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
+    f(); // warm-up
+    let mut times: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+fn int_tensor(faces: &[[u32; 3]], device: &Device) -> Tensor<2, Int> {
+    let flat: Vec<i64> = faces.iter().flatten().map(|&i| i as i64).collect();
+    Tensor::from_data(TensorData::new(flat, [faces.len(), 3]), device)
+}
+
+fn positions(mesh: &Mesh, device: &Device) -> Tensor<2> {
+    let flat: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
+    Tensor::from_data(TensorData::new(flat, [mesh.vertex_count(), 3]), device)
+}
+
+/// The measured figures (median milliseconds) and what they ran on.
+pub struct Figures {
+    /// Faces of the benchmark mesh.
+    pub faces: usize,
+    /// `(key, milliseconds)` in the order printed.
+    pub rows: Vec<(&'static str, f64)>,
+}
+
+/// Runs the raster benchmarks on the T-shirt template (about 16k faces).
+pub fn run(runs: usize) -> Result<Figures> {
+    let t = Template::builtin("tshirt", &BuildOptions::default())?;
+    let mesh = &t.mesh;
+    let (lo, hi) = mesh.bounds();
+    let device = Device::flex().autodiff();
+    let faces = int_tensor(&mesh.faces, &device);
+    let mut rows = Vec::new();
+
+    let cam256 = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.05);
+    let target = Tensor::<2>::ones([256, 256], &device) * 0.5;
+    rows.push((
+        "soft_silhouette_256_fwd_bwd_ms",
+        median_ms(runs, || {
+            let world = positions(mesh, &device).require_grad();
+            let sil = soft_silhouette(cam256.project_tensor(world.clone()), faces.clone(), 256, 256, SIGMA);
+            let grads = (sil - target.clone()).powf_scalar(2.0).sum().backward();
+            let _ = world.grad(&grads);
+        }),
+    ));
+
+    let cam512 = OrthoCamera::framing(Panel::Front, lo, hi, 512, 512, 0.05);
+    let target = Tensor::<2>::ones([512, 512], &device) * 0.5;
+    rows.push((
+        "soft_silhouette_512_fwd_bwd_ms",
+        median_ms(runs, || {
+            let world = positions(mesh, &device).require_grad();
+            let sil = soft_silhouette(cam512.project_tensor(world.clone()), faces.clone(), 512, 512, SIGMA);
+            let grads = (sil - target.clone()).powf_scalar(2.0).sum().backward();
+            let _ = world.grad(&grads);
+        }),
+    ));
+
+    let uv_flat: Vec<f32> = mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
+    let uvs = Tensor::<2>::from_data(TensorData::new(uv_flat, [mesh.uvs.len(), 2]), &device);
+    let uv_faces = int_tensor(&mesh.face_uvs, &device);
+    let photo = Tensor::<3>::ones([512, 512, 3], &device) * 0.3;
+    rows.push((
+        "raster_texture_512_fwd_bwd_ms",
+        median_ms(runs, || {
+            let world = positions(mesh, &device).require_grad();
+            let tex = (Tensor::<3>::ones([512, 512, 3], &device) * 0.7).require_grad();
+            let r = rasterize(cam512.project_tensor(world.clone()), faces.clone(), 512, 512);
+            let uv = interpolate(uvs.clone(), uv_faces.clone(), &r);
+            let colour = texture(tex.clone(), uv) * r.mask.clone().unsqueeze_dim::<3>(2);
+            let grads = (colour - photo.clone()).abs().sum().backward();
+            let _ = (world.grad(&grads), tex.grad(&grads));
+        }),
+    ));
+
+    let image = cloth2tex_raster::draw::checker_texture(512, 16);
+    let opts = RenderOptions { material: Material::Texture(&image), shaded: false, supersample: 3 };
+    rows.push(("render_512_ms", median_ms(runs, || drop(render(mesh, &cam512, &opts)))));
+    Ok(Figures { faces: mesh.face_count(), rows })
+}
