@@ -2,8 +2,11 @@
 //! library crates; every failure is one line on stderr and a non-zero exit.
 
 mod bench;
+mod fit_cmd;
 mod output;
 mod pictures;
+mod render_cmd;
+mod synthetic;
 mod templates_cmd;
 
 use std::process::ExitCode;
@@ -23,6 +26,10 @@ enum Command {
     /// Garment templates: list, export, suggest landmarks for your own mesh.
     #[command(subcommand)]
     Templates(templates_cmd::TemplatesCommand),
+    /// Fit a garment template to a front/back photo pair: textured 3D garment out.
+    Fit(fit_cmd::FitArgs),
+    /// Render a template with a texture into catalog-style front/back images.
+    Render(render_cmd::RenderArgs),
     /// Benchmarks that print measured figures.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -33,6 +40,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Templates(cmd) => templates_cmd::run(cmd),
         Command::Bench(cmd) => bench::run(cmd),
+        Command::Fit(args) => fit_cmd::run(args),
+        Command::Render(args) => render_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,202 @@
+//! `cloth2tex fit`: a front/back photo pair in, a textured 3D garment out.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, View};
+use cloth2tex_mesh::{io, BuildOptions, Template};
+use cloth2tex_raster::draw;
+use glam::Vec2;
+use image::{imageops, Rgba, RgbaImage};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::output::staged;
+use crate::synthetic;
+
+/// Arguments of `cloth2tex fit`.
+#[derive(Args)]
+pub struct FitArgs {
+    /// Front photo (PNG or JPEG; RGBA alpha is used as the mask).
+    #[arg(long, required_unless_present = "example")]
+    front: Option<PathBuf>,
+    /// Back photo.
+    #[arg(long, required_unless_present = "example")]
+    back: Option<PathBuf>,
+    /// Garment category (see `templates list`).
+    #[arg(long, required_unless_present_any = ["example", "template"])]
+    category: Option<String>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Mask of the front photo (255 = garment) when it has no alpha.
+    #[arg(long)]
+    front_mask: Option<PathBuf>,
+    /// Mask of the back photo.
+    #[arg(long)]
+    back_mask: Option<PathBuf>,
+    /// Landmarks of the front photo (labelme JSON).
+    #[arg(long)]
+    front_landmarks: Option<PathBuf>,
+    /// Landmarks of the back photo (labelme JSON).
+    #[arg(long)]
+    back_landmarks: Option<PathBuf>,
+    /// Your own template mesh instead of a built-in category.
+    #[arg(long, requires = "template_landmarks")]
+    template: Option<PathBuf>,
+    /// Landmark JSON of --template.
+    #[arg(long)]
+    template_landmarks: Option<PathBuf>,
+    /// Side of the recovered texture (pixels).
+    #[arg(long, default_value_t = 512)]
+    texture_size: u32,
+    /// Silhouette-matching steps.
+    #[arg(long, default_value_t = FitConfig::default().steps)]
+    steps: usize,
+    /// Seed (for `--example` renders; the fit itself is deterministic).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Fit a built-in example made on the fly: the category's template,
+    /// posed and textured, rendered front and back.
+    #[arg(long, value_name = "CATEGORY")]
+    example: Option<String>,
+    /// No progress bars.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Runs `cloth2tex fit`.
+pub fn run(args: FitArgs) -> Result<()> {
+    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, ..Default::default() };
+    if !(16..=4096).contains(&args.texture_size) {
+        bail!("--texture-size {} is out of range (16 to 4096)", args.texture_size);
+    }
+    staged(&args.out, |dir| {
+        let (template, paths) = match &args.example {
+            Some(name) => {
+                let inputs = dir.join("inputs");
+                std::fs::create_dir_all(&inputs)?;
+                let (template, mesh, pose) = synthetic::posed(name, &[], Some(args.seed))?;
+                let tex = synthetic::pattern_texture(512, args.seed);
+                tex.save(inputs.join("texture.png"))?;
+                synthetic::write_pair(&inputs, &template, &mesh, &tex, 512, pose)?;
+                let base = Template::builtin(name, &BuildOptions::default())?;
+                let p = |n: &str| Some(inputs.join(n));
+                (base, [p("front.png"), p("back.png"), None, None, p("front_landmarks.json"), p("back_landmarks.json")])
+            }
+            None => {
+                let template = match (&args.template, &args.template_landmarks, &args.category) {
+                    (Some(obj), Some(lm), _) => Template::from_obj(obj, lm, &BuildOptions::default())?,
+                    (None, _, Some(c)) => Template::builtin(c, &BuildOptions::default())?,
+                    _ => bail!("give --category, or --template with --template-landmarks"),
+                };
+                let a = &args;
+                (template, [a.front.clone(), a.back.clone(), a.front_mask.clone(), a.back_mask.clone(), a.front_landmarks.clone(), a.back_landmarks.clone()])
+            }
+        };
+        let [front, back, front_mask, back_mask, front_lm, back_lm] = paths;
+        let quiet = args.quiet;
+        let mut warn = |m: String| eprintln!("warning: {m}");
+        let front = View::load(front.as_deref().expect("front"), front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
+        let back = View::load(back.as_deref().expect("back"), back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
+        let start = Instant::now();
+        let fit = fit_with_progress(&Fitter::new(config.clone()), &template, &front, &back, quiet)?;
+        write_outputs(dir, &fit, &front, &back)?;
+        if !quiet {
+            let r = &fit.report;
+            println!(
+                "fitted {} in {:.1} s: IoU front {:.3}, back {:.3}; {:.0}% of the texture observed",
+                template.name,
+                start.elapsed().as_secs_f64(),
+                r.iou[0],
+                r.iou[1],
+                100.0 * r.observed_fraction
+            );
+        }
+        Ok(())
+    })?;
+    if !args.quiet {
+        println!("wrote {}", args.out.display());
+    }
+    Ok(())
+}
+
+/// Runs the fitter with a progress bar per stage (none when `quiet`).
+pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, back: &View, quiet: bool) -> Result<Fit> {
+    let mut bar: Option<ProgressBar> = None;
+    let style = ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg}").expect("style").progress_chars("=> ");
+    let fit = fitter.fit(template, front, back, &mut |e| match e {
+        Event::Stage(name, total) => {
+            if let Some(b) = bar.take() {
+                b.finish();
+            }
+            if !quiet {
+                let b = ProgressBar::new(total as u64).with_style(style.clone()).with_prefix(name);
+                bar = Some(b);
+            }
+        }
+        Event::Step(_, loss) => {
+            if let Some(b) = &bar {
+                b.inc(1);
+                b.set_message(format!("loss {loss:.4}"));
+            }
+        }
+        Event::Warning(m) => eprintln!("warning: {m}"),
+    });
+    if let Some(b) = bar.take() {
+        b.finish();
+    }
+    Ok(fit?)
+}
+
+/// Writes every output of a fit into `dir`.
+pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View) -> Result<()> {
+    let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
+        let path = dir.join(name);
+        img(&path).with_context(|| format!("{}: cannot write", path.display()))
+    };
+    save(&|p| fit.texture.save(p), "texture.png")?;
+    save(&|p| fit.observed.save(p), "observed_mask.png")?;
+    save(&|p| fit.renders[0].save(p), "front_render.png")?;
+    save(&|p| fit.renders[1].save(p), "back_render.png")?;
+    save(&|p| overlay(fit, front, back).save(p), "overlay.png")?;
+    io::obj::write(&fit.mesh, dir, "garment", Some("texture.png"))?;
+    let png = std::fs::read(dir.join("texture.png"))?;
+    io::glb::write(&dir.join("garment.glb"), &fit.mesh, &[], Some(&png))?;
+    let report = serde_json::to_string_pretty(&fit.report)?;
+    std::fs::write(dir.join("report.json"), report)?;
+    Ok(())
+}
+
+/// The inputs side by side with the fitted outline (red) and landmarks
+/// (given: green, fitted: red).
+fn overlay(fit: &Fit, front: &View, back: &View) -> RgbaImage {
+    let views = [front, back];
+    let (w0, h) = (front.image.width(), front.image.height().max(back.image.height()));
+    let mut out = RgbaImage::from_pixel(w0 + back.image.width(), h, Rgba([255, 255, 255, 255]));
+    for (i, view) in views.iter().enumerate() {
+        let x0 = if i == 0 { 0 } else { w0 };
+        let mut panel = image::DynamicImage::ImageRgb8(view.image.clone()).to_rgba8();
+        let alpha = &fit.renders[i];
+        for y in 0..alpha.height() {
+            for x in 0..alpha.width() {
+                let inside = alpha.get_pixel(x, y)[3] > 127;
+                let edge = [(1i64, 0i64), (0, 1), (-1, 0), (0, -1)].iter().any(|(dx, dy)| {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    nx >= 0 && ny >= 0 && nx < alpha.width() as i64 && ny < alpha.height() as i64
+                        && (alpha.get_pixel(nx as u32, ny as u32)[3] > 127) != inside
+                });
+                if edge {
+                    panel.put_pixel(x, y, Rgba([230, 20, 30, 255]));
+                }
+            }
+        }
+        for p in view.landmarks.values() {
+            draw::disk(&mut panel, *p, 4.0, Rgba([20, 170, 60, 255]));
+        }
+        let _ = Vec2::ZERO;
+        imageops::overlay(&mut out, &panel, x0 as i64, 0);
+    }
+    out
+}

@@ -1,0 +1,49 @@
+//! `cloth2tex render`: a template with a texture, rendered like a catalog photo pair.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use crate::output::staged;
+use crate::synthetic;
+
+/// Arguments of `cloth2tex render`.
+#[derive(Args)]
+pub struct RenderArgs {
+    /// Built-in template (category).
+    #[arg(long)]
+    template: String,
+    /// UV texture (PNG or JPEG).
+    #[arg(long)]
+    texture: PathBuf,
+    /// Blendshape weight, as NAME=W (repeatable).
+    #[arg(long = "blendshape", value_parser = parse_weight)]
+    blendshapes: Vec<(String, f32)>,
+    /// Sample blendshape weights in [0.1, 1] and shape parameters within their ranges from this seed.
+    #[arg(long)]
+    random_pose: Option<u64>,
+    /// Image side (pixels).
+    #[arg(long, default_value_t = 512)]
+    size: u32,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn parse_weight(s: &str) -> Result<(String, f32), String> {
+    let (name, w) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected NAME=WEIGHT"))?;
+    let w: f32 = w.parse().map_err(|_| format!("`{s}`: the weight is not a number"))?;
+    Ok((name.to_string(), w))
+}
+
+/// Runs `cloth2tex render`.
+pub fn run(args: RenderArgs) -> Result<()> {
+    let tex = image::open(&args.texture)
+        .with_context(|| format!("{}: not a readable image", args.texture.display()))?
+        .to_rgba8();
+    let (template, mesh, pose) = synthetic::posed(&args.template, &args.blendshapes, args.random_pose)?;
+    staged(&args.out, |dir| synthetic::write_pair(dir, &template, &mesh, &tex, args.size, pose))?;
+    println!("rendered {} to {}", args.template, args.out.display());
+    Ok(())
+}

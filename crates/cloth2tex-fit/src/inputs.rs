@@ -1,0 +1,133 @@
+//! Reading a view: the photo, its garment mask and its landmarks, with
+//! checks that name the file and the problem.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+use image::{GrayImage, RgbImage};
+
+use crate::FitError;
+
+/// One photo of the garment, ready to fit.
+#[derive(Clone, Debug)]
+pub struct View {
+    /// The photo.
+    pub image: RgbImage,
+    /// Garment mask (255 = garment), same size as the image.
+    pub mask: GrayImage,
+    /// Landmark label -> pixel position (labels as in the catalog README).
+    pub landmarks: BTreeMap<String, Vec2>,
+    /// Where the photo came from (for messages).
+    pub source: PathBuf,
+}
+
+/// Labels of the landmark vocabulary (`../shared/catalog/README.md`).
+pub const VOCABULARY: &[&str] = &[
+    "ln", "rn", "mn", "lmn", "rmn", "lln", "rln", "lso", "rso", "lsi", "rsi", "leo", "lei", "reo", "rei", "lpo", "lpi", "rpo",
+    "rpi", "lm", "rm", "lh", "rh", "lw", "mw", "rw", "cc", "llo", "lli", "rli", "rlo", "ll", "ml", "rl",
+];
+
+fn open(path: &Path) -> Result<image::DynamicImage, FitError> {
+    if !path.is_file() {
+        return Err(FitError::Input(format!("{}: no such file", path.display())));
+    }
+    image::open(path).map_err(|e| FitError::Input(format!("{}: not a readable image ({e})", path.display())))
+}
+
+impl View {
+    /// Loads a photo; the mask comes from its alpha channel if it has a
+    /// non-trivial one, else from `mask` (a grey or RGB image, garment > 127).
+    /// `warn` receives messages about problems the run can live with.
+    pub fn load(image: &Path, mask: Option<&Path>, landmarks: Option<&Path>, warn: &mut dyn FnMut(String)) -> Result<Self, FitError> {
+        let photo = open(image)?;
+        let rgba = photo.to_rgba8();
+        let alpha_used = photo.color().has_alpha() && rgba.pixels().any(|p| p[3] < 250);
+        let mask_img = match (alpha_used, mask) {
+            (_, Some(m)) => {
+                let m_img = open(m)?.to_luma8();
+                if m_img.dimensions() != rgba.dimensions() {
+                    return Err(FitError::Input(format!(
+                        "{}: mask is {}x{} but the photo {} is {}x{}",
+                        m.display(),
+                        m_img.width(),
+                        m_img.height(),
+                        image.display(),
+                        rgba.width(),
+                        rgba.height()
+                    )));
+                }
+                GrayImage::from_fn(m_img.width(), m_img.height(), |x, y| image::Luma([if m_img.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
+            }
+            (true, None) => GrayImage::from_fn(rgba.width(), rgba.height(), |x, y| {
+                image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])
+            }),
+            (false, None) => {
+                return Err(FitError::Input(format!(
+                    "{}: no alpha channel and no mask file: give a mask (--front-mask / --back-mask)",
+                    image.display()
+                )))
+            }
+        };
+        let src = mask.unwrap_or(image);
+        let covered = mask_img.pixels().filter(|p| p[0] > 0).count();
+        let total = (mask_img.width() * mask_img.height()) as usize;
+        if covered == 0 {
+            return Err(FitError::Input(format!("{}: the garment mask is empty", src.display())));
+        }
+        if covered == total {
+            return Err(FitError::Input(format!("{}: the garment mask covers the whole image", src.display())));
+        }
+        let (w, h) = mask_img.dimensions();
+        let on_border = (0..w).any(|x| mask_img.get_pixel(x, 0)[0] > 0 || mask_img.get_pixel(x, h - 1)[0] > 0)
+            || (0..h).any(|y| mask_img.get_pixel(0, y)[0] > 0 || mask_img.get_pixel(w - 1, y)[0] > 0);
+        if on_border {
+            warn(format!("{}: the garment touches the image border and may be cut off", src.display()));
+        }
+        let landmarks = match landmarks {
+            Some(p) => read_labelme(p, w, h, warn)?,
+            None => BTreeMap::new(),
+        };
+        Ok(View { image: photo.to_rgb8(), mask: mask_img, landmarks, source: image.to_path_buf() })
+    }
+}
+
+/// Reads a labelme JSON (`shapes[].label`, `shapes[].points[0]`). Unknown
+/// labels are skipped with a warning; points outside the image are errors.
+pub fn read_labelme(path: &Path, w: u32, h: u32, warn: &mut dyn FnMut(String)) -> Result<BTreeMap<String, Vec2>, FitError> {
+    let bad = |m: String| FitError::Input(format!("{}: {m}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read ({e})")))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON ({e})")))?;
+    let shapes = json.get("shapes").and_then(|s| s.as_array()).ok_or_else(|| bad("no `shapes` array (labelme format)".into()))?;
+    let mut out = BTreeMap::new();
+    for s in shapes {
+        let label = s.get("label").and_then(|l| l.as_str()).ok_or_else(|| bad("a shape has no label".into()))?;
+        let pt = s
+            .get("points")
+            .and_then(|p| p.get(0))
+            .and_then(|p| Some(Vec2::new(p.get(0)?.as_f64()? as f32, p.get(1)?.as_f64()? as f32)))
+            .ok_or_else(|| bad(format!("landmark `{label}` has no point")))?;
+        if !VOCABULARY.contains(&label) {
+            warn(format!("{}: unknown landmark label `{label}` ignored", path.display()));
+            continue;
+        }
+        if pt.x < 0.0 || pt.y < 0.0 || pt.x > w as f32 || pt.y > h as f32 {
+            return Err(bad(format!("landmark `{label}` at ({:.1}, {:.1}) is outside the {w}x{h} image", pt.x, pt.y)));
+        }
+        out.insert(label.to_string(), pt);
+    }
+    Ok(out)
+}
+
+/// Writes landmarks as labelme 4.6 JSON for an image of `w` x `h`.
+pub fn write_labelme(path: &Path, landmarks: &BTreeMap<String, Vec2>, image_name: &str, w: u32, h: u32) -> std::io::Result<()> {
+    let shapes: Vec<serde_json::Value> = landmarks
+        .iter()
+        .map(|(label, p)| {
+            serde_json::json!({"label": label, "points": [[p.x, p.y]], "group_id": null, "shape_type": "point", "flags": {}})
+        })
+        .collect();
+    let doc = serde_json::json!({"version": "4.6.0", "flags": {}, "shapes": shapes, "imagePath": image_name,
+        "imageData": null, "imageHeight": h, "imageWidth": w});
+    std::fs::write(path, serde_json::to_string_pretty(&doc).expect("json"))
+}

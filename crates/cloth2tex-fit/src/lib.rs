@@ -1,0 +1,288 @@
+//! Phase I of cloth2tex: fits a garment template to a front/back photo pair
+//! (automatic scaling, then silhouette matching of the deformation graph)
+//! and recovers the UV texture from both views.
+
+pub mod adam;
+pub mod bake;
+pub mod deform;
+pub mod inputs;
+pub mod scaling;
+pub mod silhouette;
+
+use std::time::Instant;
+
+use burn::tensor::{Device, Int, Tensor, TensorData};
+use cloth2tex_mesh::{Mesh, Panel, Template};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
+use glam::Vec2;
+use image::{GrayImage, RgbaImage};
+use serde::Serialize;
+
+pub use inputs::View;
+
+/// Why a fit cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum FitError {
+    /// Bad input files (the message names the file).
+    #[error("{0}")]
+    Input(String),
+    /// The optimisation diverged.
+    #[error("{0}")]
+    Diverged(String),
+}
+
+/// Energy weights (the paper's): silhouette, landmarks, and ARAP / normal
+/// consistency cosine-decayed from their start to their end value.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Weights {
+    /// Silhouette IoU loss.
+    pub silhouette: f32,
+    /// Landmark distance (squared, in pixels of a 512-pixel image).
+    pub landmarks: f32,
+    /// ARAP at the start.
+    pub arap: f32,
+    /// ARAP at the end.
+    pub arap_end: f32,
+    /// Normal consistency at the start.
+    pub normal: f32,
+    /// Normal consistency at the end.
+    pub normal_end: f32,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights { silhouette: 50.0, landmarks: 0.01, arap: 50.0, arap_end: 5.0, normal: 10.0, normal_end: 1.0 }
+    }
+}
+
+/// How to fit.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitConfig {
+    /// Longer side of the working images for silhouette matching (pixels).
+    pub work_size: u32,
+    /// Adam steps of silhouette matching.
+    pub steps: usize,
+    /// Soft-silhouette sharpness at working resolution (pixels squared).
+    pub sigma: f32,
+    /// Side of the recovered UV texture (pixels).
+    pub texture_size: u32,
+    /// Energy weights.
+    pub weights: Weights,
+}
+
+impl Default for FitConfig {
+    fn default() -> Self {
+        FitConfig { work_size: 256, steps: 150, sigma: 2.0, texture_size: 512, weights: Weights::default() }
+    }
+}
+
+/// Progress of a fit, for bars and logs.
+#[derive(Clone, Debug)]
+pub enum Event {
+    /// A stage starts; it has `total` steps.
+    Stage(&'static str, usize),
+    /// A step of the current stage ended with this loss.
+    Step(usize, f32),
+    /// Something the user should know; the run goes on.
+    Warning(String),
+}
+
+/// Seconds and loss of one stage.
+#[derive(Clone, Debug, Serialize)]
+pub struct StageReport {
+    /// Stage name.
+    pub name: &'static str,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Final (or best) loss, where the stage has one.
+    pub loss: Option<f32>,
+}
+
+/// Figures of a fit, per view where it applies (front, back).
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// Silhouette IoU of the final render against the mask.
+    pub iou: [f32; 2],
+    /// IoU after automatic scaling, before deformation.
+    pub scaling_iou: [f32; 2],
+    /// Mean landmark error in pixels (input resolution), where landmarks were given.
+    pub landmark_error_px: [Option<f32>; 2],
+    /// Per-stage seconds and losses.
+    pub stages: Vec<StageReport>,
+    /// Share of the UV panels' texels seen in a photo.
+    pub observed_fraction: f32,
+    /// Silhouette loss per step.
+    pub losses: Vec<f32>,
+    /// The configuration used.
+    pub config: FitConfig,
+    /// Warnings raised.
+    pub warnings: Vec<String>,
+}
+
+/// A finished fit.
+pub struct Fit {
+    /// The fitted garment (template topology and UVs).
+    pub mesh: Mesh,
+    /// Recovered UV texture (RGBA; transparent outside the panels).
+    pub texture: RgbaImage,
+    /// Texels observed in either photo (255).
+    pub observed: GrayImage,
+    /// Cameras of the fitted mesh in the front and back photo (input resolution).
+    pub cameras: [OrthoCamera; 2],
+    /// The fitted textured mesh rendered with those cameras (RGBA, alpha = silhouette).
+    pub renders: [RgbaImage; 2],
+    /// Figures.
+    pub report: Report,
+}
+
+fn work_dims(w: u32, h: u32, longer: u32) -> (u32, u32) {
+    let r = longer as f32 / w.max(h) as f32;
+    (((w as f32 * r).round() as u32).max(8), ((h as f32 * r).round() as u32).max(8))
+}
+
+fn faces_tensor(faces: &[[u32; 3]], device: &Device) -> Tensor<2, Int> {
+    let flat: Vec<i64> = faces.iter().flatten().map(|&i| i as i64).collect();
+    Tensor::from_data(TensorData::new(flat, [faces.len(), 3]), device)
+}
+
+/// Fits templates to photo pairs with one configuration.
+pub struct Fitter {
+    /// The configuration.
+    pub config: FitConfig,
+}
+
+impl Fitter {
+    /// A fitter with `config`.
+    pub fn new(config: FitConfig) -> Self {
+        Fitter { config }
+    }
+
+    /// Fits `template` to the `front` and `back` views.
+    pub fn fit(&self, template: &Template, front: &View, back: &View, events: &mut dyn FnMut(Event)) -> Result<Fit, FitError> {
+        let cfg = &self.config;
+        let mut warnings = Vec::new();
+        let mut warn = |m: String, events: &mut dyn FnMut(Event)| {
+            events(Event::Warning(m.clone()));
+            warnings.push(m);
+        };
+        if front.image.dimensions() != back.image.dimensions() {
+            warn(
+                format!(
+                    "{} is {}x{} but {} is {}x{}: each view is fitted with its own camera",
+                    front.source.display(),
+                    front.image.width(),
+                    front.image.height(),
+                    back.source.display(),
+                    back.image.width(),
+                    back.image.height()
+                ),
+                events,
+            );
+        }
+        let views = [front, back];
+        let mut stages = Vec::new();
+
+        // 1. Automatic scaling, at working resolution.
+        let t0 = Instant::now();
+        events(Event::Stage("scaling", 2));
+        let mut targets = Vec::new();
+        let mut scaling_iou = [0f32; 2];
+        for (i, (view, panel)) in views.iter().zip(Panel::BOTH).enumerate() {
+            let (w, h) = work_dims(view.mask.width(), view.mask.height(), cfg.work_size);
+            let mask = scaling::resize_mask(&view.mask, w, h);
+            let (camera, iou) = scaling::auto_scale(&template.mesh, panel, &mask);
+            scaling_iou[i] = iou;
+            let to_work = w as f32 / view.mask.width() as f32;
+            let lm_ids = template.landmarks.view(panel);
+            let landmarks: Vec<(u32, Vec2)> =
+                view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, *p * to_work))).collect();
+            if view.landmarks.is_empty() {
+                warn(format!("{}: no landmarks given: the landmark term is off for this view", view.source.display()), events);
+            } else if landmarks.is_empty() {
+                warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
+            }
+            targets.push(silhouette::ViewTarget { camera, mask, landmarks });
+            events(Event::Step(i, 1.0 - iou));
+        }
+        stages.push(StageReport { name: "scaling", seconds: t0.elapsed().as_secs_f64(), loss: None });
+
+        // 2. Silhouette matching.
+        let t0 = Instant::now();
+        events(Event::Stage("silhouette", cfg.steps));
+        let device = Device::flex().autodiff();
+        let deformer = deform::Deformer::new(template, &device);
+        let faces = faces_tensor(&template.mesh.faces, &device);
+        let (lo, hi) = template.mesh.bounds();
+        let extent = lo.abs().max(hi.abs()).max_element();
+        let fitted = silhouette::fit(&deformer, &faces, extent, &targets, &cfg.weights, cfg.steps, cfg.sigma, &device, &mut |s, l| {
+            events(Event::Step(s, l))
+        });
+        if fitted.losses.iter().any(|l| !l.is_finite()) || fitted.positions.iter().any(|p| !p.is_finite()) {
+            return Err(FitError::Diverged(format!(
+                "silhouette matching diverged (loss became NaN at step {}): check the masks and landmarks",
+                fitted.losses.len()
+            )));
+        }
+        let best_loss = fitted.losses.get(fitted.best_step).copied();
+        stages.push(StageReport { name: "silhouette", seconds: t0.elapsed().as_secs_f64(), loss: best_loss });
+        let mut mesh = template.mesh.clone();
+        mesh.positions = fitted.positions;
+
+        // Cameras at input resolution.
+        let cameras: [OrthoCamera; 2] = std::array::from_fn(|i| {
+            let (c, v) = (&targets[i].camera, views[i]);
+            let f = v.image.width() as f32 / c.width as f32;
+            OrthoCamera { scale: c.scale * f, width: v.image.width(), height: v.image.height(), ..*c }
+        });
+
+        // 3. Texture recovery.
+        let t0 = Instant::now();
+        events(Event::Stage("texture", 1));
+        let photos: Vec<bake::Photo> =
+            (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
+        let (texture, observed) = bake::bake(&mesh, &photos, cfg.texture_size);
+        events(Event::Step(0, 0.0));
+        stages.push(StageReport { name: "texture", seconds: t0.elapsed().as_secs_f64(), loss: None });
+        let used = bake::UvRaster::new(&mesh, cfg.texture_size).used();
+        let n_used = used.as_raw().iter().filter(|&&u| u > 0).count();
+        let n_seen = observed.as_raw().iter().filter(|&&u| u > 0).count();
+
+        // 4. Renders and figures.
+        let t0 = Instant::now();
+        let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
+        let renders: [RgbaImage; 2] = std::array::from_fn(|i| render(&mesh, &cameras[i], &opts));
+        let iou: [f32; 2] = std::array::from_fn(|i| alpha_iou(&renders[i], &views[i].mask));
+        let landmark_error_px: [Option<f32>; 2] = std::array::from_fn(|i| {
+            let ids = template.landmarks.view(Panel::BOTH[i]);
+            let errs: Vec<f32> = views[i]
+                .landmarks
+                .iter()
+                .filter_map(|(l, p)| ids.get(l).map(|&v| cameras[i].project(mesh.positions[v as usize]).truncate().distance(*p)))
+                .collect();
+            (!errs.is_empty()).then(|| errs.iter().sum::<f32>() / errs.len() as f32)
+        });
+        stages.push(StageReport { name: "render", seconds: t0.elapsed().as_secs_f64(), loss: None });
+        let report = Report {
+            iou,
+            scaling_iou,
+            landmark_error_px,
+            stages,
+            observed_fraction: n_seen as f32 / n_used.max(1) as f32,
+            losses: fitted.losses,
+            config: cfg.clone(),
+            warnings,
+        };
+        Ok(Fit { mesh, texture, observed, cameras, renders, report })
+    }
+}
+
+/// IoU of a render's alpha (> 50%) against a mask.
+pub fn alpha_iou(render: &RgbaImage, mask: &GrayImage) -> f32 {
+    let (mut inter, mut union) = (0usize, 0usize);
+    for (p, m) in render.pixels().zip(mask.pixels()) {
+        let (a, b) = (p[3] > 127, m[0] > 127);
+        inter += usize::from(a && b);
+        union += usize::from(a || b);
+    }
+    inter as f32 / union.max(1) as f32
+}

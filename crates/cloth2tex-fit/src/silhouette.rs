@@ -1,0 +1,121 @@
+//! Silhouette matching: the deformation graph's rotations and translations
+//! optimised with Adam against silhouette IoU, landmarks, ARAP and normal
+//! consistency on both views at once (the paper's weights, cosine decay).
+
+use burn::tensor::{Device, Int, Tensor, TensorData};
+use cloth2tex_raster::{soft_silhouette, OrthoCamera, Projection};
+use glam::{Vec2, Vec3};
+use image::GrayImage;
+
+use crate::adam::Adam;
+use crate::deform::{index_tensor, matrix, Deformer};
+use crate::Weights;
+
+/// What one view contributes to the loss.
+pub struct ViewTarget {
+    /// Camera at working resolution.
+    pub camera: OrthoCamera,
+    /// Garment mask at working resolution.
+    pub mask: GrayImage,
+    /// Landmark vertices and their target pixels (working resolution).
+    pub landmarks: Vec<(u32, Vec2)>,
+}
+
+/// The optimisation's outcome.
+pub struct Fitted {
+    /// Deformed vertex positions of the best step.
+    pub positions: Vec<Vec3>,
+    /// Total loss per step.
+    pub losses: Vec<f32>,
+    /// Step with the lowest loss.
+    pub best_step: usize,
+}
+
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data().try_into_vec_as::<f32>().expect("f32")
+}
+
+/// Soft IoU loss 1 - sum(A M) / sum(A + M - A M).
+fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
+    let inter = (a.clone() * m.clone()).sum();
+    let union = (a.clone() + m.clone() - a * m).sum();
+    -(inter / (union + 1e-6)) + 1.0
+}
+
+/// Runs `steps` Adam steps; `progress(step)` after each.
+#[allow(clippy::too_many_arguments)]
+pub fn fit(
+    deformer: &Deformer,
+    faces: &Tensor<2, Int>,
+    extent: f32,
+    views: &[ViewTarget],
+    weights: &Weights,
+    steps: usize,
+    sigma: f32,
+    device: &Device,
+    progress: &mut dyn FnMut(usize, f32),
+) -> Fitted {
+    let n = deformer.node_count;
+    let mut params = vec![0f32; n * 6];
+    let mut adam = Adam::new(n * 6);
+    let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { 0.01 } else { 0.01 * extent }).collect();
+    let masks: Vec<Tensor<2>> = views
+        .iter()
+        .map(|v| {
+            let m: Vec<f32> = v.mask.as_raw().iter().map(|&x| if x > 127 { 1.0 } else { 0.0 }).collect();
+            Tensor::from_data(TensorData::new(m, [v.mask.height() as usize, v.mask.width() as usize]), device)
+        })
+        .collect();
+    let landmark_data: Vec<Option<(Tensor<1, Int>, Tensor<2>)>> = views
+        .iter()
+        .map(|v| {
+            (!v.landmarks.is_empty()).then(|| {
+                let idx = index_tensor(v.landmarks.iter().map(|(i, _)| *i as i64).collect(), device);
+                let tgt = matrix(v.landmarks.iter().flat_map(|(_, p)| [p.x, p.y]).collect(), v.landmarks.len(), 2, device);
+                (idx, tgt)
+            })
+        })
+        .collect();
+    let (mut best, mut best_step, mut losses) = ((f32::INFINITY, params.clone()), 0, Vec::with_capacity(steps));
+    for step in 0..steps {
+        let decay = 0.5 * (1.0 + (std::f32::consts::PI * step as f32 / steps.max(1) as f32).cos());
+        let w_arap = weights.arap_end + (weights.arap - weights.arap_end) * decay;
+        let w_norm = weights.normal_end + (weights.normal - weights.normal_end) * decay;
+        let p = Tensor::<2>::from_data(TensorData::new(params.clone(), [2 * n, 3]), device).require_grad();
+        let omega = p.clone().slice([0..n, 0..3]);
+        let trans = p.clone().slice([n..2 * n, 0..3]);
+        let verts = deformer.deform(omega.clone(), trans.clone());
+        let mut loss = (deformer.arap(omega, trans) / (extent * extent)) * w_arap
+            + deformer.normal_consistency(verts.clone()) * w_norm;
+        for ((v, mask), lm) in views.iter().zip(&masks).zip(&landmark_data) {
+            let pix = v.camera.project_tensor(verts.clone());
+            let (w, h) = v.camera.size();
+            let sil = soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma);
+            loss = loss + iou_loss(sil, mask.clone()) * weights.silhouette;
+            if let Some((idx, tgt)) = lm {
+                let m = idx.dims()[0];
+                // Distances in pixels of a 512-pixel image, as the paper's weight assumes.
+                let to512 = 512.0 / w.max(h) as f32;
+                let xy = pix.select(0, idx.clone()).slice([0..m, 0..2]);
+                loss = loss + ((xy - tgt.clone()) * to512).powf_scalar(2.0).sum_dim(1).mean() * weights.landmarks;
+            }
+        }
+        let value = values(loss.clone())[0];
+        losses.push(value);
+        if !value.is_finite() {
+            break;
+        }
+        if value < best.0 {
+            best = (value, params.clone());
+            best_step = step;
+        }
+        let grads = loss.backward();
+        let g = values(p.grad(&grads).expect("parameters have a gradient"));
+        adam.step(&mut params, &g, &lr);
+        progress(step, value);
+    }
+    let p = Tensor::<2>::from_data(TensorData::new(best.1, [2 * n, 3]), device);
+    let verts = deformer.deform(p.clone().slice([0..n, 0..3]), p.slice([n..2 * n, 0..3]));
+    let positions = values(verts).chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+    Fitted { positions, losses, best_step }
+}
