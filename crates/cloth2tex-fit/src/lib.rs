@@ -5,6 +5,7 @@
 pub mod adam;
 pub mod bake;
 pub mod deform;
+pub mod frame;
 pub mod inputs;
 pub mod scaling;
 pub mod silhouette;
@@ -62,8 +63,9 @@ pub struct FitConfig {
     pub work_size: u32,
     /// Adam steps of silhouette matching.
     pub steps: usize,
-    /// Soft-silhouette sharpness at working resolution (pixels squared).
-    pub sigma: f32,
+    /// Soft-silhouette sharpness at working resolution (pixels squared),
+    /// annealed from the first value to the second.
+    pub sigma: (f32, f32),
     /// Side of the recovered UV texture (pixels).
     pub texture_size: u32,
     /// Energy weights.
@@ -72,7 +74,7 @@ pub struct FitConfig {
 
 impl Default for FitConfig {
     fn default() -> Self {
-        FitConfig { work_size: 256, steps: 150, sigma: 2.0, texture_size: 512, weights: Weights::default() }
+        FitConfig { work_size: 256, steps: 150, sigma: (8.0, 1.5), texture_size: 512, weights: Weights::default() }
     }
 }
 
@@ -135,11 +137,6 @@ pub struct Fit {
     pub report: Report,
 }
 
-fn work_dims(w: u32, h: u32, longer: u32) -> (u32, u32) {
-    let r = longer as f32 / w.max(h) as f32;
-    (((w as f32 * r).round() as u32).max(8), ((h as f32 * r).round() as u32).max(8))
-}
-
 fn faces_tensor(faces: &[[u32; 3]], device: &Device) -> Tensor<2, Int> {
     let flat: Vec<i64> = faces.iter().flatten().map(|&i| i as i64).collect();
     Tensor::from_data(TensorData::new(flat, [faces.len(), 3]), device)
@@ -187,15 +184,16 @@ impl Fitter {
         events(Event::Stage("scaling", 2));
         let mut targets = Vec::new();
         let mut scaling_iou = [0f32; 2];
+        let mut frames = Vec::new();
         for (i, (view, panel)) in views.iter().zip(Panel::BOTH).enumerate() {
-            let (w, h) = work_dims(view.mask.width(), view.mask.height(), cfg.work_size);
-            let mask = scaling::resize_mask(&view.mask, w, h);
-            let (camera, iou) = scaling::auto_scale(&template.mesh, panel, &mask);
-            scaling_iou[i] = iou;
-            let to_work = w as f32 / view.mask.width() as f32;
+            let frame = frame::WorkFrame::around(&view.mask, cfg.work_size, 0.06);
+            frames.push(frame);
+            let mask = frame.mask(&view.mask);
             let lm_ids = template.landmarks.view(panel);
             let landmarks: Vec<(u32, Vec2)> =
-                view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, *p * to_work))).collect();
+                view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
+            let (camera, iou) = scaling::auto_scale(&template.mesh, panel, &mask, &landmarks);
+            scaling_iou[i] = iou;
             if view.landmarks.is_empty() {
                 warn(format!("{}: no landmarks given: the landmark term is off for this view", view.source.display()), events);
             } else if landmarks.is_empty() {
@@ -230,9 +228,7 @@ impl Fitter {
 
         // Cameras at input resolution.
         let cameras: [OrthoCamera; 2] = std::array::from_fn(|i| {
-            let (c, v) = (&targets[i].camera, views[i]);
-            let f = v.image.width() as f32 / c.width as f32;
-            OrthoCamera { scale: c.scale * f, width: v.image.width(), height: v.image.height(), ..*c }
+            frames[i].photo_camera(&targets[i].camera, views[i].image.width(), views[i].image.height())
         });
 
         // 3. Texture recovery.

@@ -43,15 +43,28 @@ fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: glam::Vec2, at: glam::V
 
 /// Finds the scale and placement of `mesh` seen from `view` that maximise
 /// the silhouette IoU with `mask`: bounding boxes first, then a shrinking
-/// coordinate search. Returns the camera and its IoU.
-pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage) -> (OrthoCamera, f32) {
+/// coordinate search. With landmarks (vertex, target pixel), the score also
+/// penalises their mean distance (relative to the mask's size), which keeps
+/// garments whose outline is ambiguous (a hood, a cut-off hem) in place.
+/// Returns the camera and its IoU.
+pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32, glam::Vec2)]) -> (OrthoCamera, f32) {
     let (lo, hi) = mesh.bounds();
     let (x0, y0, x1, y1) = mask_box(mask);
     let anchor = ((lo + hi) * 0.5).truncate();
     let size = (hi - lo).truncate();
     let s0 = ((x1 - x0) / size.x).min((y1 - y0) / size.y);
     let mut best = (s0, glam::Vec2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1)));
-    let score = |s: f32, at: glam::Vec2| silhouette_iou(mesh, &camera(view, mask, s, anchor, at), mask);
+    let diag = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    let score = |s: f32, at: glam::Vec2| {
+        let cam = camera(view, mask, s, anchor, at);
+        let miss = if landmarks.is_empty() {
+            0.0
+        } else {
+            let total: f32 = landmarks.iter().map(|(v, p)| cam.project(mesh.positions[*v as usize]).truncate().distance(*p)).sum();
+            total / landmarks.len() as f32 / diag
+        };
+        silhouette_iou(mesh, &cam, mask) - miss
+    };
     let mut best_iou = score(best.0, best.1);
     for f in [0.8, 0.9, 1.1, 1.2, 1.3] {
         let iou = score(s0 * f, best.1);
@@ -82,12 +95,8 @@ pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage) -> (OrthoCamera, f
         }
         step = (step.0 * 0.5, step.1 * 0.5);
     }
-    (camera(view, mask, best.0, anchor, best.1), best_iou)
-}
-
-/// Nearest-neighbour downscale of a mask to `w` x `h` (majority of 4 samples).
-pub fn resize_mask(mask: &GrayImage, w: u32, h: u32) -> GrayImage {
-    let resized = image::imageops::resize(mask, w, h, image::imageops::FilterType::Triangle);
-    GrayImage::from_fn(w, h, |x, y| image::Luma([if resized.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
+    let cam = camera(view, mask, best.0, anchor, best.1);
+    let iou = silhouette_iou(mesh, &cam, mask);
+    (cam, iou)
 }
 

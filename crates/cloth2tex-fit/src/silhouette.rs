@@ -42,7 +42,8 @@ fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
     -(inter / (union + 1e-6)) + 1.0
 }
 
-/// Runs `steps` Adam steps; `progress(step)` after each.
+/// Runs `steps` Adam steps with the soft-silhouette sharpness annealed from
+/// `sigma.0` to `sigma.1`; `progress(step, loss)` after each.
 #[allow(clippy::too_many_arguments)]
 pub fn fit(
     deformer: &Deformer,
@@ -51,7 +52,7 @@ pub fn fit(
     views: &[ViewTarget],
     weights: &Weights,
     steps: usize,
-    sigma: f32,
+    sigma: (f32, f32),
     device: &Device,
     progress: &mut dyn FnMut(usize, f32),
 ) -> Fitted {
@@ -81,6 +82,8 @@ pub fn fit(
         let decay = 0.5 * (1.0 + (std::f32::consts::PI * step as f32 / steps.max(1) as f32).cos());
         let w_arap = weights.arap_end + (weights.arap - weights.arap_end) * decay;
         let w_norm = weights.normal_end + (weights.normal - weights.normal_end) * decay;
+        // Coarse to fine: a wide silhouette first reaches mask pixels far from the template.
+        let sigma = sigma.1 + (sigma.0 - sigma.1) * decay;
         let p = Tensor::<2>::from_data(TensorData::new(params.clone(), [2 * n, 3]), device).require_grad();
         let omega = p.clone().slice([0..n, 0..3]);
         let trans = p.clone().slice([n..2 * n, 0..3]);

@@ -1,5 +1,6 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
+mod fit;
 mod raster;
 
 use std::time::Instant;
@@ -16,6 +17,21 @@ pub enum BenchCommand {
         /// Repetitions; the median is reported.
         #[arg(long, default_value_t = 3)]
         runs: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fit every pair of a catalog folder (with its masks and landmarks) and print IoU per pair.
+    Fit {
+        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks + landmarks.
+        #[arg(long, default_value = "../shared/catalog")]
+        catalog: std::path::PathBuf,
+        /// Silhouette-matching steps.
+        #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
+        steps: usize,
+        /// Also write each fit's outputs under this folder.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -61,6 +77,26 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     println!("{n:<12} {t:8.1} ms");
                 }
                 println!("{:<12} {total:8.1} ms (target: under 2000 ms, release build)", "total");
+            }
+            Ok(())
+        }
+        BenchCommand::Fit { catalog, steps, out, json } => {
+            let rows = fit::run(&catalog, steps, out.as_deref(), |r| {
+                if !json {
+                    let lm = |e: Option<f32>| e.map_or("-".to_string(), |v| format!("{v:.1}"));
+                    println!(
+                        "{:<28} IoU front {:.3} back {:.3}  landmarks {:>5} {:>5} px  {:5.1} s",
+                        r.pair, r.iou[0], r.iou[1], lm(r.landmark_error_px[0]), lm(r.landmark_error_px[1]), r.seconds
+                    );
+                }
+            })?;
+            let n = rows.len().max(1) as f32;
+            let mean = |k: usize| rows.iter().map(|r| r.iou[k]).sum::<f32>() / n;
+            let secs = rows.iter().map(|r| r.seconds).sum::<f64>() / n as f64;
+            if json {
+                println!("{}", serde_json::json!({"pairs": rows, "mean_iou_front": mean(0), "mean_iou_back": mean(1), "mean_seconds": secs}));
+            } else {
+                println!("mean over {} pairs: IoU front {:.3}, back {:.3} (target 0.96); {secs:.1} s per fit", rows.len(), mean(0), mean(1));
             }
             Ok(())
         }

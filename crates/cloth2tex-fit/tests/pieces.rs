@@ -1,0 +1,115 @@
+//! The fitter's pieces: frames, rotations, deformation energies, inputs.
+
+use std::path::PathBuf;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use cloth2tex_fit::deform::{rotations, Deformer};
+use cloth2tex_fit::frame::WorkFrame;
+use cloth2tex_fit::inputs::{read_labelme, write_labelme, View};
+use cloth2tex_mesh::{BuildOptions, Panel, Template};
+use cloth2tex_raster::{OrthoCamera, Projection};
+use glam::{Quat, Vec2, Vec3};
+use image::{GrayImage, Luma, Rgb, RgbImage};
+
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data().try_into_vec_as::<f32>().unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cloth2tex-fit-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn rodrigues_matches_quaternions() {
+    let omegas = [Vec3::new(0.3, -0.2, 0.5), Vec3::new(0.0, 0.0, 0.0), Vec3::new(-1.2, 0.4, 0.1)];
+    let flat: Vec<f32> = omegas.iter().flat_map(|o| o.to_array()).collect();
+    let r = values(rotations(Tensor::from_data(TensorData::new(flat, [3, 3]), &Device::flex())));
+    let v = Vec3::new(0.7, -0.1, 0.4);
+    for (i, o) in omegas.iter().enumerate() {
+        let q = if o.length() > 0.0 { Quat::from_axis_angle(o.normalize(), o.length()) } else { Quat::IDENTITY };
+        let m = &r[9 * i..9 * i + 9];
+        let rv = Vec3::new(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z, m[6] * v.x + m[7] * v.y + m[8] * v.z);
+        assert!(rv.distance(q * v) < 1e-5, "{o}: {rv} vs {}", q * v);
+    }
+}
+
+#[test]
+fn zero_parameters_keep_the_template_and_cost_nothing() {
+    let t = Template::builtin("skirt", &BuildOptions { vertices: 1500, ..Default::default() }).unwrap();
+    let device = Device::flex();
+    let d = Deformer::new(&t, &device);
+    let zeros = Tensor::<2>::zeros([d.node_count, 3], &device);
+    let moved = values(d.deform(zeros.clone(), zeros.clone()));
+    for (i, p) in t.mesh.positions.iter().enumerate() {
+        assert!(Vec3::new(moved[3 * i], moved[3 * i + 1], moved[3 * i + 2]).distance(*p) < 1e-5);
+    }
+    assert!(values(d.arap(zeros.clone(), zeros.clone()))[0] < 1e-10);
+    // A rigid shift of every node costs no ARAP either.
+    let shift = Tensor::<2>::ones([d.node_count, 3], &device) * 0.1;
+    assert!(values(d.arap(zeros.clone(), shift))[0] < 1e-8);
+    // The inflated template is smooth: neighbouring normals agree.
+    let rest = values(d.normal_consistency(d.deform(zeros.clone(), zeros)))[0];
+    assert!(rest < 0.05, "normal consistency at rest {rest}");
+}
+
+#[test]
+fn work_frame_and_photo_camera_agree() {
+    let mut mask = GrayImage::new(300, 200);
+    for y in 40..180 {
+        for x in 100..220 {
+            mask.put_pixel(x, y, Luma([255]));
+        }
+    }
+    let frame = WorkFrame::around(&mask, 128, 0.1);
+    for view in Panel::BOTH {
+        let work = OrthoCamera { view, centre: Vec2::new(0.05, -0.2), scale: 180.0, width: frame.size.0, height: frame.size.1 };
+        let photo = frame.photo_camera(&work, 300, 200);
+        for p in [Vec3::new(0.1, 0.2, 0.0), Vec3::new(-0.3, -0.1, 0.05)] {
+            let via_frame = frame.origin + work.project(p).truncate() * frame.step;
+            assert!(photo.project(p).truncate().distance(via_frame) < 1e-3, "{view:?}");
+        }
+    }
+    let work_mask = frame.mask(&mask);
+    let inside = work_mask.pixels().filter(|p| p[0] > 0).count() as f32;
+    let expected = 120.0 * 140.0 / (frame.step * frame.step);
+    assert!((inside / expected - 1.0).abs() < 0.05, "{inside} vs {expected}");
+}
+
+#[test]
+fn inputs_are_checked_with_clear_messages() {
+    let dir = tmp("inputs");
+    let photo = dir.join("photo.png");
+    RgbImage::from_pixel(40, 30, Rgb([200, 10, 10])).save(&photo).unwrap();
+    let mut warnings = Vec::new();
+    let mut warn = |m: String| warnings.push(m);
+    let err = View::load(&photo, None, None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains("photo.png") && err.contains("no alpha"), "{err}");
+    let empty = dir.join("empty.png");
+    GrayImage::new(40, 30).save(&empty).unwrap();
+    let err = View::load(&photo, Some(&empty), None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains("empty.png") && err.contains("empty"), "{err}");
+    let small = dir.join("small.png");
+    GrayImage::new(20, 30).save(&small).unwrap();
+    let err = View::load(&photo, Some(&small), None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains("small.png") && err.contains("20x30"), "{err}");
+    let err = View::load(&dir.join("nope.jpg"), None, None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains("nope.jpg") && err.contains("no such file"), "{err}");
+    let text = dir.join("text.png");
+    std::fs::write(&text, "hello").unwrap();
+    let err = View::load(&text, None, None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains("text.png") && err.contains("not a readable image"), "{err}");
+
+    let lm = dir.join("lm.json");
+    let pts = [("lso".to_string(), Vec2::new(3.0, 4.0)), ("rso".to_string(), Vec2::new(30.0, 4.0))].into_iter().collect();
+    write_labelme(&lm, &pts, "photo.png", 40, 30).unwrap();
+    assert_eq!(read_labelme(&lm, 40, 30, &mut |_| {}).unwrap(), pts);
+    let err = read_labelme(&lm, 20, 30, &mut |_| {}).unwrap_err().to_string();
+    assert!(err.contains("lm.json") && err.contains("outside"), "{err}");
+    std::fs::write(&lm, r#"{"shapes": [{"label": "elbowish", "points": [[1, 2]]}]}"#).unwrap();
+    let mut seen = Vec::new();
+    assert!(read_labelme(&lm, 40, 30, &mut |m| seen.push(m)).unwrap().is_empty());
+    assert!(seen[0].contains("unknown landmark label `elbowish`"));
+}

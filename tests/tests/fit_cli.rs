@@ -1,0 +1,93 @@
+//! `cloth2tex fit` and `cloth2tex render` end to end.
+
+mod common;
+
+use common::{assert_fails_with, run, shared, tmp};
+
+fn report(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn example_fit_writes_every_output() {
+    let dir = tmp("example").join("out");
+    let out = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "40", "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in [
+        "garment.obj", "garment.mtl", "texture.png", "garment.glb", "observed_mask.png", "front_render.png", "back_render.png",
+        "overlay.png", "report.json",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    let r = report(&dir);
+    for k in 0..2 {
+        let iou = r["iou"][k].as_f64().unwrap();
+        // The example is the template itself, posed: the fit must hug it.
+        assert!(iou > 0.93, "IoU {iou}");
+    }
+    let render = image::open(dir.join("front_render.png")).unwrap();
+    let input = image::open(dir.join("inputs/front.png")).unwrap();
+    assert_eq!(render.width(), input.width(), "renders are at the input resolution");
+    let (models, _) = tobj::load_obj(dir.join("garment.obj"), &tobj::GPU_LOAD_OPTIONS).unwrap();
+    assert!(!models.is_empty());
+}
+
+#[test]
+fn catalog_pair_fits_with_its_masks_and_landmarks() {
+    let Some(shared) = shared() else { return };
+    let pair = shared.join("catalog/skirt/skirt-00");
+    let p = |f: &str| pair.join(f).to_string_lossy().into_owned();
+    let dir = tmp("catalog").join("out");
+    let out = run(&[
+        "fit", "--front", &p("front.jpg"), "--back", &p("back.jpg"), "--front-mask", &p("front_mask.png"), "--back-mask",
+        &p("back_mask.png"), "--front-landmarks", &p("front_landmarks.json"), "--back-landmarks", &p("back_landmarks.json"),
+        "--category", "skirt", "--out", dir.to_str().unwrap(), "--steps", "60", "--quiet",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = report(&dir);
+    // Measured 0.95 with 60 steps (0.96 with the default 150).
+    assert!(r["iou"][0].as_f64().unwrap() > 0.92 && r["iou"][1].as_f64().unwrap() > 0.92, "{}", r["iou"]);
+    assert!(r["landmark_error_px"][0].as_f64().unwrap() < 8.0);
+}
+
+#[test]
+fn bad_fit_input_fails_cleanly() {
+    let dir = tmp("badfit");
+    let out_dir = dir.join("out");
+    let o = out_dir.to_str().unwrap();
+    let missing = dir.join("missing.jpg");
+    let m = missing.to_str().unwrap();
+    assert_fails_with(&run(&["fit", "--front", m, "--back", m, "--category", "tshirt", "--out", o]), &["missing.jpg", "no such file"]);
+    let text = dir.join("notes.png");
+    std::fs::write(&text, "not an image").unwrap();
+    let t = text.to_str().unwrap();
+    assert_fails_with(&run(&["fit", "--front", t, "--back", t, "--category", "tshirt", "--out", o]), &["notes.png", "not a readable image"]);
+    assert_fails_with(&run(&["fit", "--example", "cape", "--out", o]), &["unknown category `cape`"]);
+    assert!(!out_dir.exists(), "a failed run leaves no output folder");
+}
+
+#[test]
+fn render_writes_a_catalog_style_pair() {
+    let dir = tmp("render");
+    let tex = dir.join("tex.png");
+    image::RgbaImage::from_pixel(64, 64, image::Rgba([10, 200, 30, 255])).save(&tex).unwrap();
+    let out_dir = dir.join("pair");
+    let out = run(&[
+        "render", "--template", "trousers", "--texture", tex.to_str().unwrap(), "--random-pose", "3", "--size", "128", "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["front.png", "back.png", "front_landmarks.json", "back_landmarks.json", "uv_mask.png", "cameras.json"] {
+        assert!(out_dir.join(f).is_file(), "missing {f}");
+    }
+    let front = image::open(out_dir.join("front.png")).unwrap().to_rgba8();
+    assert_eq!(front.dimensions(), (128, 128));
+    let covered = front.pixels().filter(|p| p[3] > 127).count();
+    assert!(covered > 1000 && front.get_pixel(0, 0)[3] == 0, "garment centred, background transparent");
+    let cams: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out_dir.join("cameras.json")).unwrap()).unwrap();
+    let w = cams["blendshapes"]["legs_apart"].as_f64().unwrap();
+    assert!((0.1..=1.0).contains(&w), "random pose weights in [0.1, 1]: {w}");
+    assert_eq!(cams["seed"].as_u64(), Some(3));
+    let lm: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out_dir.join("front_landmarks.json")).unwrap()).unwrap();
+    assert!(lm["shapes"].as_array().unwrap().iter().any(|s| s["label"] == "cc"));
+}
