@@ -14,9 +14,10 @@ pub fn binary() -> &'static Path {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let mut cmd = Command::new(cargo);
         cmd.args(["build", "--quiet", "-p", "cloth2tex-cli", "--bin", "cloth2tex"]);
-        if profile_dir.file_name().is_some_and(|n| n == "release") {
-            cmd.arg("--release");
-        }
+        // Build with the profile these tests were built with, so the
+        // dependencies compiled for the tests are reused.
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        cmd.args(["--profile", if release { "release" } else { "test" }]);
         let status = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).status().expect("run cargo build");
         assert!(status.success(), "building cloth2tex failed");
         profile_dir.join("cloth2tex")
