@@ -107,6 +107,8 @@ pub struct Report {
     pub iou: [f32; 2],
     /// IoU after automatic scaling, before deformation.
     pub scaling_iou: [f32; 2],
+    /// Height-to-width stretch of the template chosen by automatic scaling.
+    pub aspect: f32,
     /// Mean landmark error in pixels (input resolution), where landmarks were given.
     pub landmark_error_px: [Option<f32>; 2],
     /// Per-stage seconds and losses.
@@ -179,29 +181,46 @@ impl Fitter {
         let views = [front, back];
         let mut stages = Vec::new();
 
-        // 1. Automatic scaling, at working resolution.
+        // 1. Automatic scaling, at working resolution: per view a camera
+        // (scale, placement), and one height-to-width stretch of the
+        // template shared by both views (garments differ in proportions).
         let t0 = Instant::now();
-        events(Event::Stage("scaling", 2));
-        let mut targets = Vec::new();
-        let mut scaling_iou = [0f32; 2];
+        events(Event::Stage("scaling", ASPECTS.len()));
         let mut frames = Vec::new();
-        for (i, (view, panel)) in views.iter().zip(Panel::BOTH).enumerate() {
+        let mut prepared = Vec::new();
+        for (view, panel) in views.iter().zip(Panel::BOTH) {
             let frame = frame::WorkFrame::around(&view.mask, cfg.work_size, 0.06);
-            frames.push(frame);
             let mask = frame.mask(&view.mask);
             let lm_ids = template.landmarks.view(panel);
             let landmarks: Vec<(u32, Vec2)> =
                 view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
-            let (camera, iou) = scaling::auto_scale(&template.mesh, panel, &mask, &landmarks);
-            scaling_iou[i] = iou;
             if view.landmarks.is_empty() {
                 warn(format!("{}: no landmarks given: the landmark term is off for this view", view.source.display()), events);
             } else if landmarks.is_empty() {
                 warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
             }
-            targets.push(silhouette::ViewTarget { camera, mask, landmarks });
-            events(Event::Step(i, 1.0 - iou));
+            frames.push(frame);
+            prepared.push((panel, mask, landmarks));
         }
+        let mut best: Option<(f32, f32, Vec<(OrthoCamera, f32)>)> = None;
+        for (i, &aspect) in ASPECTS.iter().enumerate() {
+            let stretched = stretch(template, aspect);
+            let cams: Vec<(OrthoCamera, f32)> =
+                prepared.iter().map(|(panel, mask, lm)| scaling::auto_scale(&stretched.mesh, *panel, mask, lm)).collect();
+            let score = cams.iter().map(|c| c.1).sum::<f32>();
+            if best.as_ref().is_none_or(|b| score > b.0) {
+                best = Some((score, aspect, cams));
+            }
+            events(Event::Step(i, 2.0 - score));
+        }
+        let (_, aspect, cams) = best.expect("at least one aspect");
+        let template = &stretch(template, aspect);
+        let scaling_iou = [cams[0].1, cams[1].1];
+        let targets: Vec<silhouette::ViewTarget> = prepared
+            .into_iter()
+            .zip(&cams)
+            .map(|((_, mask, landmarks), (camera, _))| silhouette::ViewTarget { camera: *camera, mask, landmarks })
+            .collect();
         stages.push(StageReport { name: "scaling", seconds: t0.elapsed().as_secs_f64(), loss: None });
 
         // 2. Silhouette matching.
@@ -261,6 +280,7 @@ impl Fitter {
         let report = Report {
             iou,
             scaling_iou,
+            aspect,
             landmark_error_px,
             stages,
             observed_fraction: n_seen as f32 / n_used.max(1) as f32,
@@ -270,6 +290,17 @@ impl Fitter {
         };
         Ok(Fit { mesh, texture, observed, cameras, renders, report })
     }
+}
+
+/// Height-to-width stretches of the template tried by automatic scaling.
+const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];
+
+/// The template with every height multiplied by `aspect` (graph included).
+fn stretch(template: &Template, aspect: f32) -> Template {
+    let mut t = template.clone();
+    t.mesh.positions.iter_mut().for_each(|p| p.y *= aspect);
+    t.graph.node_positions.iter_mut().for_each(|p| p.y *= aspect);
+    t
 }
 
 /// IoU of a render's alpha (> 50%) against a mask.
