@@ -50,30 +50,22 @@ pub fn run(runs: usize) -> Result<Figures> {
     let faces = int_tensor(&mesh.faces, &device);
     let mut rows = Vec::new();
 
-    let cam256 = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.05);
-    let target = Tensor::<2>::ones([256, 256], &device) * 0.5;
-    rows.push((
-        "soft_silhouette_256_fwd_bwd_ms",
-        median_ms(runs, || {
-            let world = positions(mesh, &device).require_grad();
-            let sil = soft_silhouette(cam256.project_tensor(world.clone()), faces.clone(), 256, 256, SIGMA);
-            let grads = (sil - target.clone()).powf_scalar(2.0).sum().backward();
-            let _ = world.grad(&grads);
-        }),
-    ));
+    for (key, size) in [("soft_silhouette_256_fwd_bwd_ms", 256), ("soft_silhouette_512_fwd_bwd_ms", 512)] {
+        let cam = OrthoCamera::framing(Panel::Front, lo, hi, size, size, 0.05);
+        let n = size as usize;
+        let target = Tensor::<2>::ones([n, n], &device) * 0.5;
+        rows.push((
+            key,
+            median_ms(runs, || {
+                let world = positions(mesh, &device).require_grad();
+                let sil = soft_silhouette(cam.project_tensor(world.clone()), faces.clone(), n, n, SIGMA);
+                let grads = (sil - target.clone()).powf_scalar(2.0).sum().backward();
+                let _ = world.grad(&grads);
+            }),
+        ));
+    }
 
     let cam512 = OrthoCamera::framing(Panel::Front, lo, hi, 512, 512, 0.05);
-    let target = Tensor::<2>::ones([512, 512], &device) * 0.5;
-    rows.push((
-        "soft_silhouette_512_fwd_bwd_ms",
-        median_ms(runs, || {
-            let world = positions(mesh, &device).require_grad();
-            let sil = soft_silhouette(cam512.project_tensor(world.clone()), faces.clone(), 512, 512, SIGMA);
-            let grads = (sil - target.clone()).powf_scalar(2.0).sum().backward();
-            let _ = world.grad(&grads);
-        }),
-    ));
-
     let uv_flat: Vec<f32> = mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
     let uvs = Tensor::<2>::from_data(TensorData::new(uv_flat, [mesh.uvs.len(), 2]), &device);
     let uv_faces = int_tensor(&mesh.face_uvs, &device);

@@ -173,17 +173,19 @@ pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usiz
     })
 }
 
+/// The (barycentric weight, attribute offset) of each corner of pixel `i`'s
+/// face, or `None` on background.
+fn corner_taps(i: usize, c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Option<[(f32, usize); 3]> {
+    let f = face_ids[i];
+    let t = attr_faces[usize::try_from(f).ok()?];
+    Some(std::array::from_fn(|k| (bary[3 * i + k], t[k] as usize * c)))
+}
+
 /// Per-pixel attributes: `attr` is `[A, C]`, `attr_faces` indexes it per face corner.
 pub fn interpolate_forward(attr: &[f32], c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Vec<f32> {
     let mut out = vec![0f32; face_ids.len() * c];
     par_items(&mut out, c, |i, px| {
-        let f = face_ids[i];
-        if f < 0 {
-            return;
-        }
-        let t = attr_faces[f as usize];
-        for k in 0..3 {
-            let (b, base) = (bary[3 * i + k], t[k] as usize * c);
+        for (b, base) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten() {
             for ch in 0..c {
                 px[ch] += b * attr[base + ch];
             }
@@ -202,13 +204,7 @@ pub fn interpolate_backward(
     grad: &[f32],
 ) -> (Vec<f32>, Vec<f32>) {
     let g_attr = par_accumulate(face_ids.len(), attr.len(), |i, g_attr| {
-        let f = face_ids[i];
-        if f < 0 {
-            return;
-        }
-        let t = attr_faces[f as usize];
-        for k in 0..3 {
-            let (b, base) = (bary[3 * i + k], t[k] as usize * c);
+        for (b, base) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten() {
             for ch in 0..c {
                 g_attr[base + ch] += b * grad[i * c + ch];
             }
@@ -216,13 +212,7 @@ pub fn interpolate_backward(
     });
     let mut g_bary = vec![0f32; bary.len()];
     par_items(&mut g_bary, 3, |i, gb| {
-        let f = face_ids[i];
-        if f < 0 {
-            return;
-        }
-        let t = attr_faces[f as usize];
-        for k in 0..3 {
-            let base = t[k] as usize * c;
+        for (k, (_, base)) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten().enumerate() {
             gb[k] = (0..c).map(|ch| attr[base + ch] * grad[i * c + ch]).sum();
         }
     });
