@@ -202,7 +202,8 @@ impl Fitter {
             frames.push(frame);
             prepared.push((panel, mask, landmarks));
         }
-        let mut best: Option<(f32, f32, Vec<(OrthoCamera, f32)>)> = None;
+        // (total IoU, aspect, camera and IoU per view)
+        let mut best: Option<Scaled> = None;
         for (i, &aspect) in ASPECTS.iter().enumerate() {
             let stretched = stretch(template, aspect);
             let cams: Vec<(OrthoCamera, f32)> =
@@ -291,6 +292,9 @@ impl Fitter {
         Ok(Fit { mesh, texture, observed, cameras, renders, report })
     }
 }
+
+/// Total IoU, aspect, and camera with IoU per view, of one scaling candidate.
+type Scaled = (f32, f32, Vec<(OrthoCamera, f32)>);
 
 /// Height-to-width stretches of the template tried by automatic scaling.
 const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];

@@ -21,6 +21,9 @@ pub struct ViewTarget {
     pub landmarks: Vec<(u32, Vec2)>,
 }
 
+/// Landmark vertex indices and their target pixels `[L, 2]`.
+type LandmarkTensors = (Tensor<1, Int>, Tensor<2>);
+
 /// The optimisation's outcome.
 pub struct Fitted {
     /// Deformed vertex positions of the best step.
@@ -67,7 +70,7 @@ pub fn fit(
             Tensor::from_data(TensorData::new(m, [v.mask.height() as usize, v.mask.width() as usize]), device)
         })
         .collect();
-    let landmark_data: Vec<Option<(Tensor<1, Int>, Tensor<2>)>> = views
+    let landmark_data: Vec<Option<LandmarkTensors>> = views
         .iter()
         .map(|v| {
             (!v.landmarks.is_empty()).then(|| {

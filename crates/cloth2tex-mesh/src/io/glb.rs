@@ -19,7 +19,7 @@ struct Builder {
 
 impl Builder {
     fn view(&mut self, bytes: &[u8], target: Option<json::buffer::Target>) -> json::Index<json::buffer::View> {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let offset = self.bin.len();
@@ -167,7 +167,7 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
     let node = b.root.push(json::Node { mesh: Some(gmesh), name: Some("garment".into()), ..Default::default() });
     let scene = b.root.push(json::Scene { extensions: None, extras: Default::default(), name: None, nodes: vec![node] });
     b.root.scene = Some(scene);
-    while b.bin.len() % 4 != 0 {
+    while !b.bin.len().is_multiple_of(4) {
         b.bin.push(0);
     }
     b.root.push(json::Buffer { byte_length: USize64::from(b.bin.len()), name: None, uri: None, extensions: None, extras: Default::default() });
