@@ -115,8 +115,10 @@ impl Deformer {
         let r = rotations(omega).select(0, self.bind.clone()); // [Vk, 3, 3]
         let g = self.nodes.clone().select(0, self.bind.clone()); // [Vk, 3]
         let t = translation.select(0, self.bind.clone());
-        let local = (self.rest.clone() - g.clone()).reshape([vk, 3, 1]);
-        let moved = r.matmul(local).reshape([vk, 3]) + g + t;
+        // R (v - g) as a broadcast product and a row sum: much faster than
+        // a batched matmul of tens of thousands of 3 x 3 matrices.
+        let local = (self.rest.clone() - g.clone()).reshape([vk, 1, 3]);
+        let moved = (r * local).sum_dim(2).reshape([vk, 3]) + g + t;
         (moved.reshape([self.vertices, self.k, 3]) * self.weights.clone()).sum_dim(1).reshape([self.vertices, 3])
     }
 
