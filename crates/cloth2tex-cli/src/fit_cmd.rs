@@ -8,7 +8,6 @@ use clap::Args;
 use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, View};
 use cloth2tex_mesh::{io, BuildOptions, Template};
 use cloth2tex_raster::draw;
-use glam::Vec2;
 use image::{imageops, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -195,7 +194,6 @@ fn overlay(fit: &Fit, front: &View, back: &View) -> RgbaImage {
         for p in view.landmarks.values() {
             draw::disk(&mut panel, *p, 4.0, Rgba([20, 170, 60, 255]));
         }
-        let _ = Vec2::ZERO;
         imageops::overlay(&mut out, &panel, x0 as i64, 0);
     }
     out
