@@ -30,6 +30,10 @@ fn example_fit_writes_every_output() {
     assert_eq!(render.width(), input.width(), "renders are at the input resolution");
     let (models, _) = tobj::load_obj(dir.join("garment.obj"), &tobj::GPU_LOAD_OPTIONS).unwrap();
     assert!(!models.is_empty());
+    // Running again into the same folder replaces the earlier outputs.
+    let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet"]);
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert_eq!(report(&dir)["losses"].as_array().unwrap().len(), 2);
 }
 
 #[test]

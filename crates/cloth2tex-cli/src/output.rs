@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 
 /// Runs `write` on a fresh staging folder, then moves its files into `dir`
-/// (created if needed). On failure the staging folder is removed and `dir`
-/// is left as it was.
+/// (created if needed; files and folders of an earlier run are replaced).
+/// On failure the staging folder is removed and `dir` is left as it was.
 pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
     if dir.exists() && !dir.is_dir() {
         bail!("{}: exists and is not a folder", dir.display());
@@ -25,8 +25,12 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
         if dir.exists() {
             for entry in std::fs::read_dir(&stage)? {
                 let entry = entry?;
-                std::fs::rename(entry.path(), dir.join(entry.file_name()))
-                    .with_context(|| format!("{}: cannot write here", dir.display()))?;
+                let target = dir.join(entry.file_name());
+                // A folder of an earlier run is replaced whole (rename cannot merge).
+                if target.is_dir() {
+                    std::fs::remove_dir_all(&target).with_context(|| format!("{}: cannot replace", target.display()))?;
+                }
+                std::fs::rename(entry.path(), &target).with_context(|| format!("{}: cannot write here", dir.display()))?;
             }
         } else {
             std::fs::rename(&stage, dir).with_context(|| format!("{}: cannot create folder", dir.display()))?;
