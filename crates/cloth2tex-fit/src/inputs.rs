@@ -88,7 +88,17 @@ impl View {
             Some(p) => read_labelme(p, w, h, warn)?,
             None => BTreeMap::new(),
         };
-        Ok(View { image: photo.to_rgb8(), mask: mask_img, landmarks, source: image.to_path_buf() })
+        // Transparent pixels show white, as on a catalog page.
+        let rgb = if alpha_used {
+            RgbImage::from_fn(rgba.width(), rgba.height(), |x, y| {
+                let p = rgba.get_pixel(x, y);
+                let a = p[3] as f32 / 255.0;
+                image::Rgb(std::array::from_fn(|k| (p[k] as f32 * a + 255.0 * (1.0 - a)).round() as u8))
+            })
+        } else {
+            photo.to_rgb8()
+        };
+        Ok(View { image: rgb, mask: mask_img, landmarks, source: image.to_path_buf() })
     }
 }
 
