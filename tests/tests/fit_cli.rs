@@ -55,6 +55,23 @@ fn catalog_pair_fits_with_its_masks_and_landmarks() {
 }
 
 #[test]
+fn optimised_texture_lowers_the_photometric_error() {
+    let base = tmp("texopt");
+    let fit = |method: &str| {
+        let dir = base.join(method);
+        let out = run(&[
+            "fit", "--example", "skirt", "--out", dir.to_str().unwrap(), "--steps", "20", "--texture-size", "128",
+            "--texture-method", method, "--texture-steps", "30", "--quiet",
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let r = report(&dir);
+        (0..2).map(|k| r["photometric_error"][k].as_f64().unwrap()).sum::<f64>()
+    };
+    let (baked, optimised) = (fit("bake"), fit("optimize"));
+    assert!(optimised < baked, "optimised {optimised} vs baked {baked}");
+}
+
+#[test]
 fn bad_fit_input_fails_cleanly() {
     let dir = tmp("badfit");
     let out_dir = dir.join("out");

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, View};
+use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, TextureMethod, View};
 use cloth2tex_mesh::{io, BuildOptions, Template};
 use cloth2tex_raster::draw;
 use image::{imageops, Rgba, RgbaImage};
@@ -53,6 +53,13 @@ pub struct FitArgs {
     /// Silhouette-matching steps.
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,
+    /// Texture recovery: `bake` (direct projection) or `optimize` (the
+    /// paper's image-based optimisation, started from the baked texture).
+    #[arg(long, value_enum, default_value_t = TextureArg::Bake)]
+    texture_method: TextureArg,
+    /// Adam steps of `--texture-method optimize`.
+    #[arg(long, default_value_t = 100)]
+    texture_steps: usize,
     /// Seed (for `--example` renders; the fit itself is deterministic).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -65,9 +72,22 @@ pub struct FitArgs {
     quiet: bool,
 }
 
+/// Texture recovery methods on the command line.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum TextureArg {
+    /// Direct projection.
+    Bake,
+    /// Image-based optimisation.
+    Optimize,
+}
+
 /// Runs `cloth2tex fit`.
 pub fn run(args: FitArgs) -> Result<()> {
-    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, ..Default::default() };
+    let texture = match args.texture_method {
+        TextureArg::Bake => TextureMethod::Bake,
+        TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
+    };
+    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, ..Default::default() };
     if !(16..=4096).contains(&args.texture_size) {
         bail!("--texture-size {} is out of range (16 to 4096)", args.texture_size);
     }

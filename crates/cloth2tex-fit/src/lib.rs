@@ -7,6 +7,7 @@ pub mod bake;
 pub mod deform;
 pub mod frame;
 pub mod inputs;
+pub mod optimize;
 pub mod scaling;
 pub mod silhouette;
 
@@ -70,11 +71,31 @@ pub struct FitConfig {
     pub texture_size: u32,
     /// Energy weights.
     pub weights: Weights,
+    /// How the texture is recovered.
+    pub texture: TextureMethod,
+}
+
+/// Texture recovery method.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TextureMethod {
+    /// Direct projection from the view that sees each texel best.
+    Bake,
+    /// The paper's image-based optimisation (L1 + total variation), started
+    /// from the baked texture, for this many Adam steps.
+    Optimize(usize),
 }
 
 impl Default for FitConfig {
     fn default() -> Self {
-        FitConfig { work_size: 256, steps: 150, sigma: (8.0, 1.5), texture_size: 512, weights: Weights::default() }
+        FitConfig {
+            work_size: 256,
+            steps: 150,
+            sigma: (8.0, 1.5),
+            texture_size: 512,
+            weights: Weights::default(),
+            texture: TextureMethod::Bake,
+        }
     }
 }
 
@@ -113,6 +134,9 @@ pub struct Report {
     pub landmark_error_px: [Option<f32>; 2],
     /// Per-stage seconds and losses.
     pub stages: Vec<StageReport>,
+    /// Mean absolute colour difference (0-255) between render and photo
+    /// where both the render and the mask cover a pixel.
+    pub photometric_error: [f32; 2],
     /// Share of the UV panels' texels seen in a photo.
     pub observed_fraction: f32,
     /// Silhouette loss per step.
@@ -256,10 +280,17 @@ impl Fitter {
         events(Event::Stage("texture", 1));
         let photos: Vec<bake::Photo> =
             (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
-        let (texture, observed) = bake::bake(&mesh, &photos, cfg.texture_size);
+        let (baked, observed) = bake::bake(&mesh, &photos, cfg.texture_size);
         events(Event::Step(0, 0.0));
-        stages.push(StageReport { name: "texture", seconds: t0.elapsed().as_secs_f64(), loss: None });
         let used = bake::UvRaster::new(&mesh, cfg.texture_size).used();
+        let texture = match cfg.texture {
+            TextureMethod::Bake => baked,
+            TextureMethod::Optimize(steps) => {
+                events(Event::Stage("optimize", steps));
+                optimize::optimize(&mesh, &photos, &baked, &used, steps, &mut |s, l| events(Event::Step(s, l)))
+            }
+        };
+        stages.push(StageReport { name: "texture", seconds: t0.elapsed().as_secs_f64(), loss: None });
         let n_used = used.as_raw().iter().filter(|&&u| u > 0).count();
         let n_seen = observed.as_raw().iter().filter(|&&u| u > 0).count();
 
@@ -268,6 +299,7 @@ impl Fitter {
         let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
         let renders: [RgbaImage; 2] = std::array::from_fn(|i| render(&mesh, &cameras[i], &opts));
         let iou: [f32; 2] = std::array::from_fn(|i| alpha_iou(&renders[i], &views[i].mask));
+        let photometric_error: [f32; 2] = std::array::from_fn(|i| photometric_error(&renders[i], views[i]));
         let landmark_error_px: [Option<f32>; 2] = std::array::from_fn(|i| {
             let ids = template.landmarks.view(Panel::BOTH[i]);
             let errs: Vec<f32> = views[i]
@@ -283,6 +315,7 @@ impl Fitter {
             scaling_iou,
             aspect,
             landmark_error_px,
+            photometric_error,
             stages,
             observed_fraction: n_seen as f32 / n_used.max(1) as f32,
             losses: fitted.losses,
@@ -305,6 +338,18 @@ fn stretch(template: &Template, aspect: f32) -> Template {
     t.mesh.positions.iter_mut().for_each(|p| p.y *= aspect);
     t.graph.node_positions.iter_mut().for_each(|p| p.y *= aspect);
     t
+}
+
+/// Mean absolute colour difference of a render and its photo inside both silhouettes.
+pub fn photometric_error(render: &RgbaImage, view: &View) -> f32 {
+    let (mut sum, mut n) = (0f64, 0usize);
+    for ((r, p), m) in render.pixels().zip(view.image.pixels()).zip(view.mask.pixels()) {
+        if r[3] == 255 && m[0] > 127 {
+            sum += (0..3).map(|k| (r[k] as f64 - p[k] as f64).abs()).sum::<f64>() / 3.0;
+            n += 1;
+        }
+    }
+    (sum / n.max(1) as f64) as f32
 }
 
 /// IoU of a render's alpha (> 50%) against a mask.
