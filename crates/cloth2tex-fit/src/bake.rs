@@ -54,9 +54,9 @@ impl UvRaster {
 /// Depth tolerance (metres) for a texel to count as visible.
 const DEPTH_TOLERANCE: f32 = 0.012;
 
-/// Bakes the texture; returns it and the mask of observed texels.
-pub fn bake(mesh: &Mesh, photos: &[Photo], size: u32) -> (RgbaImage, GrayImage) {
-    let uv = UvRaster::new(mesh, size);
+/// Bakes the texture over the UV raster `uv`; returns it and the mask of observed texels.
+pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayImage) {
+    let size = uv.size;
     let normals = mesh.vertex_normals();
     let buffers: Vec<(Vec<i64>, Vec<f32>)> = photos
         .iter()

@@ -226,7 +226,6 @@ impl Fitter {
             frames.push(frame);
             prepared.push((panel, mask, landmarks));
         }
-        // (total IoU, aspect, camera and IoU per view)
         let mut best: Option<Scaled> = None;
         for (i, &aspect) in ASPECTS.iter().enumerate() {
             let stretched = stretch(template, aspect);
@@ -234,12 +233,12 @@ impl Fitter {
                 prepared.iter().map(|(panel, mask, lm)| scaling::auto_scale(&stretched.mesh, *panel, mask, lm)).collect();
             let score = cams.iter().map(|c| c.1).sum::<f32>();
             if best.as_ref().is_none_or(|b| score > b.0) {
-                best = Some((score, aspect, cams));
+                best = Some((score, aspect, stretched, cams));
             }
             events(Event::Step(i, 2.0 - score));
         }
-        let (_, aspect, cams) = best.expect("at least one aspect");
-        let template = &stretch(template, aspect);
+        let (_, aspect, stretched, cams) = best.expect("at least one aspect");
+        let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
         let targets: Vec<silhouette::ViewTarget> = prepared
             .into_iter()
@@ -280,9 +279,10 @@ impl Fitter {
         events(Event::Stage("texture", 1));
         let photos: Vec<bake::Photo> =
             (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
-        let (baked, observed) = bake::bake(&mesh, &photos, cfg.texture_size);
+        let uv = bake::UvRaster::new(&mesh, cfg.texture_size);
+        let (baked, observed) = bake::bake(&mesh, &photos, &uv);
         events(Event::Step(0, 0.0));
-        let used = bake::UvRaster::new(&mesh, cfg.texture_size).used();
+        let used = uv.used();
         let texture = match cfg.texture {
             TextureMethod::Bake => baked,
             TextureMethod::Optimize(steps) => {
@@ -326,8 +326,8 @@ impl Fitter {
     }
 }
 
-/// Total IoU, aspect, and camera with IoU per view, of one scaling candidate.
-type Scaled = (f32, f32, Vec<(OrthoCamera, f32)>);
+/// Total IoU, aspect, stretched template, and camera with IoU per view, of one scaling candidate.
+type Scaled = (f32, f32, Template, Vec<(OrthoCamera, f32)>);
 
 /// Height-to-width stretches of the template tried by automatic scaling.
 const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];
