@@ -11,7 +11,7 @@ use cloth2tex_raster::draw;
 use image::{imageops, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::output::staged;
+use crate::output::{save_png, staged};
 use crate::synthetic;
 
 /// Arguments of `cloth2tex fit`.
@@ -175,13 +175,12 @@ pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View) -> Result
         let path = dir.join(name);
         img(&path).with_context(|| format!("{}: cannot write", path.display()))
     };
-    save(&|p| fit.texture.save(p), "texture.png")?;
+    let png = save_png(&fit.texture, &dir.join("texture.png"))?;
     save(&|p| fit.observed.save(p), "observed_mask.png")?;
     save(&|p| fit.renders[0].save(p), "front_render.png")?;
     save(&|p| fit.renders[1].save(p), "back_render.png")?;
     save(&|p| overlay(fit, front, back).save(p), "overlay.png")?;
     io::obj::write(&fit.mesh, dir, "garment", Some("texture.png"))?;
-    let png = std::fs::read(dir.join("texture.png"))?;
     io::glb::write(&dir.join("garment.glb"), &fit.mesh, &[], Some(&png))?;
     let report = serde_json::to_string_pretty(&fit.report)?;
     std::fs::write(dir.join("report.json"), report)?;

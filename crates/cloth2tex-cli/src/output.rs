@@ -40,3 +40,12 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
     let _ = std::fs::remove_dir_all(&stage);
     result
 }
+
+/// Writes `img` as PNG to `path` and returns the encoded bytes (for
+/// embedding the same image elsewhere, such as a GLB, without reading it back).
+pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>> {
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+    std::fs::write(path, &png).with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(png)
+}

@@ -7,7 +7,7 @@ use clap::{Subcommand, ValueEnum};
 use cloth2tex_mesh::{io, landmarks, library, BuildOptions, Template};
 use serde::Serialize;
 
-use crate::output::staged;
+use crate::output::{save_png, staged};
 use crate::pictures;
 
 /// Template subcommands.
@@ -140,11 +140,10 @@ fn export(t: &Template, out: &Path, format: Format) -> Result<()> {
             let path = dir.join(name);
             img.save(&path).with_context(|| format!("{}: cannot write", path.display()))
         };
-        save(&texture, "texture.png")?;
+        let png = save_png(&texture, &dir.join("texture.png"))?;
         match format {
             Format::Obj => io::obj::write(&t.mesh, dir, "garment", Some("texture.png"))?,
             Format::Glb => {
-                let png = std::fs::read(dir.join("texture.png"))?;
                 io::glb::write(&dir.join("garment.glb"), &t.mesh, &t.blendshapes, Some(&png))?;
             }
         }
