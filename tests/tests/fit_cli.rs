@@ -98,7 +98,7 @@ fn render_writes_a_catalog_style_pair() {
         out_dir.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["front.png", "back.png", "front_landmarks.json", "back_landmarks.json", "uv_mask.png", "cameras.json"] {
+    for f in ["front.png", "back.png", "front_landmarks.json", "back_landmarks.json", "uv_mask.png", "cameras.json", "garment.obj", "texture.png"] {
         assert!(out_dir.join(f).is_file(), "missing {f}");
     }
     let front = image::open(out_dir.join("front.png")).unwrap().to_rgba8();

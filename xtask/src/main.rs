@@ -1,5 +1,9 @@
-//! `cargo xtask`: project automation. Today it exports the template library
-//! (the first step of data generation); `gen-data` lands with its issue.
+//! `cargo xtask`: project automation: exporting the template library and
+//! generating synthetic training data (`gen-data`).
+
+mod check_renderers;
+mod gen_data;
+mod python;
 
 use std::path::PathBuf;
 
@@ -22,10 +26,19 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Synthetic training pairs: variant, texture, catalog renders, Phase I coarse texture.
+    GenData(gen_data::GenDataArgs),
+    /// Check that Blender and the built-in renderer agree on one textured variant.
+    CheckRenderers(check_renderers::CheckArgs),
+    /// Run the unit tests of the `data-gen/` Python scripts in their venv.
+    TestDataGen,
 }
 
 fn main() -> Result<()> {
     match Cli::parse().command {
+        Command::GenData(args) => gen_data::run(args),
+        Command::CheckRenderers(args) => check_renderers::run(args),
+        Command::TestDataGen => python::unit_tests(),
         Command::ExportTemplates { out } => {
             for name in library::names() {
                 let t = Template::builtin(name, &BuildOptions::default())?;

@@ -5,14 +5,15 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use cloth2tex_fit::inputs::write_labelme;
 use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, TextureMethod, View};
-use cloth2tex_mesh::{io, BuildOptions, Template};
+use cloth2tex_mesh::{io, BuildOptions, Panel, Template};
 use cloth2tex_raster::draw;
+use cloth2tex_synthetic::{pattern_texture, Scene};
 use image::{imageops, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::output::{save_png, staged};
-use crate::synthetic;
 
 /// Arguments of `cloth2tex fit`.
 #[derive(Args)]
@@ -29,13 +30,15 @@ pub struct FitArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-    /// Mask of the front photo (255 = garment) when it has no alpha.
+    /// Mask of the front photo (255 = garment); without it the photo's alpha
+    /// is used, or else the garment is segmented automatically.
     #[arg(long)]
     front_mask: Option<PathBuf>,
     /// Mask of the back photo.
     #[arg(long)]
     back_mask: Option<PathBuf>,
-    /// Landmarks of the front photo (labelme JSON).
+    /// Landmarks of the front photo (labelme JSON); without them the
+    /// landmarks are detected by the fit and written to DIR.
     #[arg(long)]
     front_landmarks: Option<PathBuf>,
     /// Landmarks of the back photo (labelme JSON).
@@ -96,33 +99,20 @@ pub fn run(args: FitArgs) -> Result<()> {
             Some(name) => {
                 let inputs = dir.join("inputs");
                 std::fs::create_dir_all(&inputs)?;
-                let (template, mesh, pose) = synthetic::posed(name, &[], Some(args.seed))?;
-                let tex = synthetic::pattern_texture(512, args.seed);
-                tex.save(inputs.join("texture.png"))?;
-                synthetic::write_pair(&inputs, &template, &mesh, &tex, 512, pose)?;
+                Scene::new(name, &[], Some(args.seed), 512)?.write_pair(&inputs, &pattern_texture(512, args.seed))?;
                 let base = Template::builtin(name, &BuildOptions::default())?;
                 let p = |n: &str| Some(inputs.join(n));
                 (base, [p("front.png"), p("back.png"), None, None, p("front_landmarks.json"), p("back_landmarks.json")])
             }
             None => {
-                let template = match (&args.template, &args.template_landmarks, &args.category) {
-                    (Some(obj), Some(lm), _) => Template::from_obj(obj, lm, &BuildOptions::default())?,
-                    (None, _, Some(c)) => Template::builtin(c, &BuildOptions::default())?,
-                    _ => bail!("give --category, or --template with --template-landmarks"),
-                };
+                let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
                 let a = &args;
                 (template, [a.front.clone(), a.back.clone(), a.front_mask.clone(), a.back_mask.clone(), a.front_landmarks.clone(), a.back_landmarks.clone()])
             }
         };
-        let [front, back, front_mask, back_mask, front_lm, back_lm] = paths;
-        let quiet = args.quiet;
-        let mut warn = |m: String| eprintln!("warning: {m}");
-        let front = View::load(front.as_deref().expect("front"), front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
-        let back = View::load(back.as_deref().expect("back"), back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
         let start = Instant::now();
-        let fit = fit_with_progress(&Fitter::new(config.clone()), &template, &front, &back, quiet)?;
-        write_outputs(dir, &fit, &front, &back)?;
-        if !quiet {
+        let fit = fit_into(dir, &template, &paths, &config, Show { bars: !args.quiet, warnings: true })?;
+        if !args.quiet {
             let r = &fit.report;
             println!(
                 "fitted {} in {:.1} s: IoU front {:.3}, back {:.3}; {:.0}% of the texture observed",
@@ -141,8 +131,46 @@ pub fn run(args: FitArgs) -> Result<()> {
     Ok(())
 }
 
-/// Runs the fitter with a progress bar per stage (none when `quiet`).
-pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, back: &View, quiet: bool) -> Result<Fit> {
+/// A built-in template by category, or the user's own mesh with its landmarks.
+pub fn load_template(category: Option<&str>, obj: Option<&Path>, landmarks: Option<&Path>) -> Result<Template> {
+    Ok(match (obj, landmarks, category) {
+        (Some(obj), Some(lm), _) => Template::from_obj(obj, lm, &BuildOptions::default())?,
+        (None, _, Some(c)) => Template::builtin(c, &BuildOptions::default())?,
+        _ => bail!("give a category, or a template mesh with its landmarks"),
+    })
+}
+
+/// Input files of a fit: front, back, front mask, back mask, front
+/// landmarks, back landmarks (front and back required).
+pub type InputPaths = [Option<PathBuf>; 6];
+
+/// What a fit prints on the terminal.
+#[derive(Clone, Copy)]
+pub struct Show {
+    /// Progress bars per stage.
+    pub bars: bool,
+    /// Warnings on stderr.
+    pub warnings: bool,
+}
+
+/// Loads the inputs, fits `template` and writes every output into `dir`.
+pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &FitConfig, show: Show) -> Result<Fit> {
+    let [front, back, front_mask, back_mask, front_lm, back_lm] = paths;
+    let mut warn = |m: String| {
+        if show.warnings {
+            eprintln!("warning: {m}")
+        }
+    };
+    let need = |p: &Option<PathBuf>, what: &str| p.clone().with_context(|| format!("no {what} photo given"));
+    let front = View::load(&need(front, "front")?, front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
+    let back = View::load(&need(back, "back")?, back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
+    let fit = fit_with_progress(&Fitter::new(config.clone()), template, &front, &back, show)?;
+    write_outputs(dir, &fit, &front, &back)?;
+    Ok(fit)
+}
+
+/// Runs the fitter with a progress bar per stage (when `show.bars`).
+pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, back: &View, show: Show) -> Result<Fit> {
     let mut bar: Option<ProgressBar> = None;
     let style = ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg}").expect("style").progress_chars("=> ");
     let fit = fitter.fit(template, front, back, &mut |e| match e {
@@ -150,7 +178,7 @@ pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, bac
             if let Some(b) = bar.take() {
                 b.finish();
             }
-            if !quiet {
+            if show.bars {
                 let b = ProgressBar::new(total as u64).with_style(style.clone()).with_prefix(name);
                 bar = Some(b);
             }
@@ -161,7 +189,8 @@ pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, bac
                 b.set_message(format!("loss {loss:.4}"));
             }
         }
-        Event::Warning(m) => eprintln!("warning: {m}"),
+        Event::Warning(m) if show.warnings => eprintln!("warning: {m}"),
+        Event::Warning(_) => {}
     });
     if let Some(b) = bar.take() {
         b.finish();
@@ -182,6 +211,14 @@ pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View) -> Result
     save(&|p| overlay(fit, front, back).save(p), "overlay.png")?;
     io::obj::write(&fit.mesh, dir, "garment", Some("texture.png"))?;
     io::glb::write(&dir.join("garment.glb"), &fit.mesh, &[], Some(&png))?;
+    for (i, view) in [front, back].iter().enumerate() {
+        let side = Panel::BOTH[i].name();
+        save(&|p| view.mask.save(p), &format!("{side}_mask.png"))?;
+        let name = view.source.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let path = dir.join(format!("{side}_landmarks.json"));
+        write_labelme(&path, &fit.landmarks[i], &name, view.image.width(), view.image.height())
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
     let report = serde_json::to_string_pretty(&fit.report)?;
     std::fs::write(dir.join("report.json"), report)?;
     Ok(())
@@ -212,6 +249,9 @@ fn overlay(fit: &Fit, front: &View, back: &View) -> RgbaImage {
         }
         for p in view.landmarks.values() {
             draw::disk(&mut panel, *p, 4.0, Rgba([20, 170, 60, 255]));
+        }
+        for p in fit.landmarks[i].values() {
+            draw::disk(&mut panel, *p, 2.5, Rgba([230, 20, 30, 255]));
         }
         imageops::overlay(&mut out, &panel, x0 as i64, 0);
     }

@@ -1,12 +1,13 @@
 //! `cloth2tex`: the command line. It parses arguments and calls the
 //! library crates; every failure is one line on stderr and a non-zero exit.
 
+mod batch_cmd;
 mod bench;
+mod eval_cmd;
 mod fit_cmd;
 mod output;
 mod pictures;
 mod render_cmd;
-mod synthetic;
 mod templates_cmd;
 
 use std::process::ExitCode;
@@ -28,8 +29,12 @@ enum Command {
     Templates(templates_cmd::TemplatesCommand),
     /// Fit a garment template to a front/back photo pair: textured 3D garment out.
     Fit(fit_cmd::FitArgs),
+    /// Fit every pair of a manifest (CSV or JSONL), past failures, resumable, shardable.
+    Batch(batch_cmd::BatchArgs),
     /// Render a template with a texture into catalog-style front/back images.
     Render(render_cmd::RenderArgs),
+    /// Compare texture recovery and inpainting methods on a synthetic test set (and real pairs).
+    Eval(eval_cmd::EvalArgs),
     /// Benchmarks that print measured figures.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -42,6 +47,8 @@ fn main() -> ExitCode {
         Command::Bench(cmd) => bench::run(cmd),
         Command::Fit(args) => fit_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
+        Command::Batch(args) => batch_cmd::run(args),
+        Command::Eval(args) => eval_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 
+use cloth2tex_synthetic::Scene;
+
 use crate::output::staged;
-use crate::synthetic;
 
 /// Arguments of `cloth2tex render`.
 #[derive(Args)]
@@ -42,8 +43,8 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let tex = image::open(&args.texture)
         .with_context(|| format!("{}: not a readable image", args.texture.display()))?
         .to_rgba8();
-    let (template, mesh, pose) = synthetic::posed(&args.template, &args.blendshapes, args.random_pose)?;
-    staged(&args.out, |dir| synthetic::write_pair(dir, &template, &mesh, &tex, args.size, pose))?;
+    let scene = Scene::new(&args.template, &args.blendshapes, args.random_pose, args.size)?;
+    staged(&args.out, |dir| scene.write_pair(dir, &tex))?;
     println!("rendered {} to {}", args.template, args.out.display());
     Ok(())
 }

@@ -97,7 +97,7 @@ pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayIma
 }
 
 /// Bilinear sample of a photo at pixel coordinates (pixel centres at +0.5).
-fn sample(img: &RgbImage, p: Vec2) -> [f32; 3] {
+pub fn sample(img: &RgbImage, p: Vec2) -> [f32; 3] {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let s = Bilinear::at(Vec2::new(p.x / w as f32, 1.0 - p.y / h as f32), w, h);
     let mut out = [0f32; 3];
@@ -115,7 +115,7 @@ fn sample(img: &RgbImage, p: Vec2) -> [f32; 3] {
 /// the mean observed colour), so the texture has no black holes; texels
 /// outside the panels stay transparent. The observed mask says which
 /// texels are real.
-fn fill_holes(texels: &[Option<[f32; 3]>], used: &GrayImage, size: u32) -> RgbaImage {
+pub fn fill_holes(texels: &[Option<[f32; 3]>], used: &GrayImage, size: u32) -> RgbaImage {
     let s = size as usize;
     let mut colour: Vec<Option<[f32; 3]>> = texels.to_vec();
     for _ in 0..64 {

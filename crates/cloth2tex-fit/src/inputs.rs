@@ -20,6 +20,20 @@ pub struct View {
     pub landmarks: BTreeMap<String, Vec2>,
     /// Where the photo came from (for messages).
     pub source: PathBuf,
+    /// Where the mask came from.
+    pub mask_source: MaskSource,
+}
+
+/// Where a view's garment mask came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MaskSource {
+    /// The photo's alpha channel.
+    Alpha,
+    /// A mask file.
+    File,
+    /// Automatic segmentation of the photo (`cloth2tex-segment`).
+    Auto,
 }
 
 /// Labels of the landmark vocabulary (`../shared/catalog/README.md`).
@@ -36,14 +50,15 @@ fn open(path: &Path) -> Result<image::DynamicImage, FitError> {
 }
 
 impl View {
-    /// Loads a photo; the mask comes from its alpha channel if it has a
-    /// non-trivial one, else from `mask` (a grey or RGB image, garment > 127).
+    /// Loads a photo; the mask comes from `mask` (a grey or RGB image,
+    /// garment > 127) if given, else from the photo's alpha channel if it has
+    /// a non-trivial one, else from automatic segmentation of the photo.
     /// `warn` receives messages about problems the run can live with.
     pub fn load(image: &Path, mask: Option<&Path>, landmarks: Option<&Path>, warn: &mut dyn FnMut(String)) -> Result<Self, FitError> {
         let photo = open(image)?;
         let rgba = photo.to_rgba8();
         let alpha_used = photo.color().has_alpha() && rgba.pixels().any(|p| p[3] < 250);
-        let mask_img = match (alpha_used, mask) {
+        let (mask_img, mask_source) = match (alpha_used, mask) {
             (_, Some(m)) => {
                 let m_img = open(m)?.to_luma8();
                 if m_img.dimensions() != rgba.dimensions() {
@@ -57,16 +72,21 @@ impl View {
                         rgba.height()
                     )));
                 }
-                GrayImage::from_fn(m_img.width(), m_img.height(), |x, y| image::Luma([if m_img.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
+                let bin = GrayImage::from_fn(m_img.width(), m_img.height(), |x, y| {
+                    image::Luma([if m_img.get_pixel(x, y)[0] > 127 { 255 } else { 0 }])
+                });
+                (bin, MaskSource::File)
             }
-            (true, None) => GrayImage::from_fn(rgba.width(), rgba.height(), |x, y| {
-                image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])
-            }),
+            (true, None) => {
+                let bin = GrayImage::from_fn(rgba.width(), rgba.height(), |x, y| {
+                    image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])
+                });
+                (bin, MaskSource::Alpha)
+            }
             (false, None) => {
-                return Err(FitError::Input(format!(
-                    "{}: no alpha channel and no mask file: give a mask (--front-mask / --back-mask)",
-                    image.display()
-                )))
+                let auto = cloth2tex_segment::garment_mask(&photo.to_rgb8(), &cloth2tex_segment::SegmentOptions::default())
+                    .map_err(|e| FitError::Input(format!("{}: no alpha channel and no mask file, and {e} (--front-mask / --back-mask)", image.display())))?;
+                (auto, MaskSource::Auto)
             }
         };
         let src = mask.unwrap_or(image);
@@ -98,7 +118,7 @@ impl View {
         } else {
             photo.to_rgb8()
         };
-        Ok(View { image: rgb, mask: mask_img, landmarks, source: image.to_path_buf() })
+        Ok(View { image: rgb, mask: mask_img, landmarks, source: image.to_path_buf(), mask_source })
     }
 }
 

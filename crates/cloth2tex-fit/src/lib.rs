@@ -9,8 +9,10 @@ pub mod frame;
 pub mod inputs;
 pub mod optimize;
 pub mod scaling;
+pub mod shard;
 pub mod silhouette;
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
@@ -20,7 +22,7 @@ use glam::Vec2;
 use image::{GrayImage, RgbaImage};
 use serde::Serialize;
 
-pub use inputs::View;
+pub use inputs::{MaskSource, View};
 
 /// Why a fit cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -91,7 +93,7 @@ impl Default for FitConfig {
         FitConfig {
             work_size: 256,
             steps: 150,
-            sigma: (8.0, 1.5),
+            sigma: (8.0, 0.2),
             texture_size: 512,
             weights: Weights::default(),
             texture: TextureMethod::Bake,
@@ -130,6 +132,8 @@ pub struct Report {
     pub scaling_iou: [f32; 2],
     /// Height-to-width stretch of the template chosen by automatic scaling.
     pub aspect: f32,
+    /// Where each view's garment mask came from.
+    pub masks: [MaskSource; 2],
     /// Mean landmark error in pixels (input resolution), where landmarks were given.
     pub landmark_error_px: [Option<f32>; 2],
     /// Per-stage seconds and losses.
@@ -159,6 +163,9 @@ pub struct Fit {
     pub cameras: [OrthoCamera; 2],
     /// The fitted textured mesh rendered with those cameras (RGBA, alpha = silhouette).
     pub renders: [RgbaImage; 2],
+    /// The template's landmarks on the fitted mesh, projected into each photo
+    /// (pixels): the detected landmarks of a view given none.
+    pub landmarks: [BTreeMap<String, Vec2>; 2],
     /// Figures.
     pub report: Report,
 }
@@ -219,7 +226,7 @@ impl Fitter {
             let landmarks: Vec<(u32, Vec2)> =
                 view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
             if view.landmarks.is_empty() {
-                warn(format!("{}: no landmarks given: the landmark term is off for this view", view.source.display()), events);
+                warn(format!("{}: no landmarks given: the landmark term is off for this view and its landmarks are read off the fit", view.source.display()), events);
             } else if landmarks.is_empty() {
                 warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
             }
@@ -300,18 +307,15 @@ impl Fitter {
         let renders: [RgbaImage; 2] = std::array::from_fn(|i| render(&mesh, &cameras[i], &opts));
         let iou: [f32; 2] = std::array::from_fn(|i| alpha_iou(&renders[i], &views[i].mask));
         let photometric_error: [f32; 2] = std::array::from_fn(|i| photometric_error(&renders[i], views[i]));
-        let landmark_error_px: [Option<f32>; 2] = std::array::from_fn(|i| {
+        let landmarks: [BTreeMap<String, Vec2>; 2] = std::array::from_fn(|i| {
             let ids = template.landmarks.view(Panel::BOTH[i]);
-            let errs: Vec<f32> = views[i]
-                .landmarks
-                .iter()
-                .filter_map(|(l, p)| ids.get(l).map(|&v| cameras[i].project(mesh.positions[v as usize]).truncate().distance(*p)))
-                .collect();
-            (!errs.is_empty()).then(|| errs.iter().sum::<f32>() / errs.len() as f32)
+            ids.iter().map(|(l, &v)| (l.clone(), cameras[i].project(mesh.positions[v as usize]).truncate())).collect()
         });
+        let landmark_error_px: [Option<f32>; 2] = std::array::from_fn(|i| mean_distance(&landmarks[i], &views[i].landmarks));
         stages.push(StageReport { name: "render", seconds: t0.elapsed().as_secs_f64(), loss: None });
         let report = Report {
             iou,
+            masks: [front.mask_source, back.mask_source],
             scaling_iou,
             aspect,
             landmark_error_px,
@@ -322,7 +326,7 @@ impl Fitter {
             config: cfg.clone(),
             warnings,
         };
-        Ok(Fit { mesh, texture, observed, cameras, renders, report })
+        Ok(Fit { mesh, texture, observed, cameras, renders, landmarks, report })
     }
 }
 
@@ -340,6 +344,12 @@ fn stretch(template: &Template, aspect: f32) -> Template {
     t
 }
 
+/// Mean distance between the landmarks that `a` and `b` share (`None` if none).
+pub fn mean_distance(a: &BTreeMap<String, Vec2>, b: &BTreeMap<String, Vec2>) -> Option<f32> {
+    let d: Vec<f32> = a.iter().filter_map(|(l, p)| b.get(l).map(|q| p.distance(*q))).collect();
+    (!d.is_empty()).then(|| d.iter().sum::<f32>() / d.len() as f32)
+}
+
 /// Mean absolute colour difference of a render and its photo inside both silhouettes.
 pub fn photometric_error(render: &RgbaImage, view: &View) -> f32 {
     let (mut sum, mut n) = (0f64, 0usize);
@@ -354,11 +364,5 @@ pub fn photometric_error(render: &RgbaImage, view: &View) -> f32 {
 
 /// IoU of a render's alpha (> 50%) against a mask.
 pub fn alpha_iou(render: &RgbaImage, mask: &GrayImage) -> f32 {
-    let (mut inter, mut union) = (0usize, 0usize);
-    for (p, m) in render.pixels().zip(mask.pixels()) {
-        let (a, b) = (p[3] > 127, m[0] > 127);
-        inter += usize::from(a && b);
-        union += usize::from(a || b);
-    }
-    inter as f32 / union.max(1) as f32
+    cloth2tex_metrics::iou(render.pixels().map(|p| p[3] > 127), mask.pixels().map(|m| m[0] > 127))
 }

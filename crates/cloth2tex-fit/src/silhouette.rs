@@ -45,6 +45,19 @@ fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
     -(inter / (union + 1e-6)) + 1.0
 }
 
+/// Weight of the penalty on vertices projected outside the working image,
+/// where the silhouette term cannot see (and so cannot pull back) them.
+const OUTSIDE_WEIGHT: f32 = 0.01;
+
+/// Sum of squared distances (pixels) of projected vertices `[V, 3]` beyond the `w` x `h` image.
+fn outside_frame(pix: Tensor<2>, w: u32, h: u32, device: &Device) -> Tensor<1> {
+    let nv = pix.dims()[0];
+    let xy = pix.slice([0..nv, 0..2]);
+    let size = Tensor::<1>::from_floats([w as f32, h as f32], device).reshape([1, 2]);
+    let beyond = xy.clone().neg().clamp_min(0.0) + (xy - size).clamp_min(0.0);
+    beyond.powf_scalar(2.0).sum()
+}
+
 /// Runs `steps` Adam steps with the soft-silhouette sharpness annealed from
 /// `sigma.0` to `sigma.1`; `progress(step, loss)` after each.
 #[allow(clippy::too_many_arguments)]
@@ -98,6 +111,7 @@ pub fn fit(
             let (w, h) = v.camera.size();
             let sil = soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma);
             loss = loss + iou_loss(sil, mask.clone()) * weights.silhouette;
+            loss = loss + outside_frame(pix.clone(), w, h, device) * OUTSIDE_WEIGHT;
             if let Some((idx, tgt)) = lm {
                 let m = idx.dims()[0];
                 // Distances in pixels of a 512-pixel image, as the paper's weight assumes.

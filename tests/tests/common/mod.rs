@@ -1,27 +1,49 @@
 //! Helpers for driving the real `cloth2tex` binary.
 
+// Each test file uses a part of these.
+#![allow(dead_code)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-/// Path of the `cloth2tex` binary, built once (same profile and target
-/// folder as the tests) if it is missing or stale.
+/// Builds binary `bin` of `package` (same profile and target folder as the
+/// tests, so the dependencies compiled for the tests are reused) and
+/// returns its path.
+fn build(package: &str, bin: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("test binary path");
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.args(["build", "--quiet", "-p", package, "--bin", bin]);
+    let release = profile_dir.file_name().is_some_and(|n| n == "release");
+    cmd.args(["--profile", if release { "release" } else { "test" }]);
+    let status = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).status().expect("run cargo build");
+    assert!(status.success(), "building {bin} failed");
+    profile_dir.join(bin)
+}
+
+/// Path of the `cloth2tex` binary, built once if it is missing or stale.
 pub fn binary() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        let exe = std::env::current_exe().expect("test binary path");
-        let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let mut cmd = Command::new(cargo);
-        cmd.args(["build", "--quiet", "-p", "cloth2tex-cli", "--bin", "cloth2tex"]);
-        // Build with the profile these tests were built with, so the
-        // dependencies compiled for the tests are reused.
-        let release = profile_dir.file_name().is_some_and(|n| n == "release");
-        cmd.args(["--profile", if release { "release" } else { "test" }]);
-        let status = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).status().expect("run cargo build");
-        assert!(status.success(), "building cloth2tex failed");
-        profile_dir.join("cloth2tex")
-    })
+    BIN.get_or_init(|| build("cloth2tex-cli", "cloth2tex"))
+}
+
+/// Path of the `xtask` binary, built once if it is missing or stale.
+pub fn xtask() -> &'static Path {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| build("xtask", "xtask"))
+}
+
+/// Whether Blender runs here (`$BLENDER` or `blender` on the PATH); says
+/// SKIPPED when it does not.
+pub fn blender_available(test: &str) -> bool {
+    let exe = std::env::var_os("BLENDER").unwrap_or_else(|| "blender".into());
+    let ok = Command::new(&exe).arg("--version").output().is_ok_and(|o| o.status.success());
+    if !ok {
+        eprintln!("SKIPPED {test}: Blender not found (apt-get install -y --no-install-recommends blender)");
+    }
+    ok
 }
 
 /// Runs the binary with `args`.

@@ -1,28 +1,45 @@
-//! `cloth2tex bench fit`: Phase I on every pair of a catalog folder laid
-//! out like `../shared/catalog` (`<category>/<id>/front.jpg`, masks, landmarks).
+//! `cloth2tex bench fit` and `bench auto`: Phase I on every pair of a
+//! catalog folder laid out like `../shared/catalog` (`<category>/<id>/front.jpg`,
+//! hand-made masks, hand-placed landmarks), either with those masks and
+//! landmarks as inputs or from the bare photos (automatic masks and
+//! landmarks, scored against the hand-made ones).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use cloth2tex_fit::{FitConfig, Fitter, View};
+use cloth2tex_fit::{alpha_iou, mean_distance, FitConfig, Fitter, View};
+use cloth2tex_metrics::{mask_iou, psnr_masked, ssim_masked};
 use cloth2tex_mesh::{library, BuildOptions, Template};
+use glam::Vec2;
+use image::GrayImage;
 use serde::Serialize;
 
 use crate::fit_cmd::write_outputs;
 
-/// Figures of one pair.
+/// Figures of one pair, front and back.
 #[derive(Serialize)]
 pub struct PairFigures {
     /// `<category>/<id>`.
     pub pair: String,
     /// Template used.
     pub template: String,
-    /// Silhouette IoU, front and back.
+    /// Silhouette IoU of the fit against the hand-made masks.
     pub iou: [f32; 2],
-    /// Mean landmark error (pixels), front and back.
+    /// Mean landmark error (pixels) of the fit against the hand-placed landmarks.
     pub landmark_error_px: [Option<f32>; 2],
-    /// Seconds for the whole fit.
+    /// The same as a percentage of the image width.
+    pub landmark_error_pct: [Option<f32>; 2],
+    /// SSIM of the renders against the photos inside the hand-made masks.
+    pub photo_ssim: [f64; 2],
+    /// PSNR (dB) of the renders against the photos inside the hand-made masks.
+    pub photo_psnr: [f64; 2],
+    /// Automatic masks only: their IoU against the hand-made ones.
+    pub mask_iou: Option<[f32; 2]>,
+    /// Seconds spent on automatic inputs (segmentation of both photos).
+    pub auto_seconds: f64,
+    /// Seconds for the fit itself.
     pub seconds: f64,
 }
 
@@ -45,40 +62,64 @@ pub fn catalog_pairs(root: &Path) -> Result<Vec<(String, PathBuf)>> {
     Ok(out)
 }
 
-/// Fits every pair; `out` receives each fit's outputs when given.
-pub fn run(root: &Path, steps: usize, out: Option<&Path>, mut each: impl FnMut(&PairFigures)) -> Result<Vec<PairFigures>> {
-    let fitter = Fitter::new(FitConfig { steps, ..Default::default() });
+/// One side of a catalog pair: the view to fit, the hand-made mask and
+/// landmarks, and the seconds that loading the bare photo took.
+type Side = (View, GrayImage, BTreeMap<String, Vec2>, f64);
+
+fn side(dir: &Path, side: &str, auto: bool) -> Result<Side> {
+    let (photo, mask, lm) =
+        (dir.join(format!("{side}.jpg")), dir.join(format!("{side}_mask.png")), dir.join(format!("{side}_landmarks.json")));
+    let mut quiet = |_m: String| {};
+    let truth = View::load(&photo, Some(&mask), Some(&lm), &mut quiet)?;
+    let start = Instant::now();
+    let view = if auto { View::load(&photo, None, None, &mut quiet)? } else { truth.clone() };
+    let seconds = if auto { start.elapsed().as_secs_f64() } else { 0.0 };
+    let landmarks = truth.landmarks.clone();
+    Ok((view, truth.mask, landmarks, seconds))
+}
+
+/// Fits every pair (`auto`: from the bare photos); `out` receives each
+/// fit's outputs when given.
+pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut each: impl FnMut(&PairFigures)) -> Result<Vec<PairFigures>> {
+    let fitter = Fitter::new(config.clone());
     let mut rows = Vec::new();
     for (category, dir) in catalog_pairs(root)? {
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
-        let mut quiet = |_m: String| {};
-        let view = |side: &str, warn: &mut dyn FnMut(String)| {
-            View::load(
-                &dir.join(format!("{side}.jpg")),
-                Some(&dir.join(format!("{side}_mask.png"))),
-                Some(&dir.join(format!("{side}_landmarks.json"))),
-                warn,
-            )
-        };
-        let (front, back) = (view("front", &mut quiet)?, view("back", &mut quiet)?);
+        let [(front, front_mask, front_lm, t0), (back, back_mask, back_lm, t1)] = [side(&dir, "front", auto)?, side(&dir, "back", auto)?];
+        let auto_seconds = t0 + t1;
         let start = Instant::now();
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
+        let seconds = start.elapsed().as_secs_f64();
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
         if let Some(o) = out {
             let d = o.join(&pair);
             std::fs::create_dir_all(&d)?;
             write_outputs(&d, &fit, &front, &back)?;
         }
+        let (masks, truths, views) = ([&front_mask, &back_mask], [&front_lm, &back_lm], [&front, &back]);
+        let err: [Option<f32>; 2] = std::array::from_fn(|i| mean_distance(&fit.landmarks[i], truths[i]));
         let row = PairFigures {
             pair,
             template: spec.name.clone(),
-            iou: fit.report.iou,
-            landmark_error_px: fit.report.landmark_error_px,
-            seconds: start.elapsed().as_secs_f64(),
+            iou: std::array::from_fn(|i| alpha_iou(&fit.renders[i], masks[i])),
+            landmark_error_px: err,
+            landmark_error_pct: std::array::from_fn(|i| err[i].map(|e| 100.0 * e / views[i].image.width() as f32)),
+            photo_ssim: std::array::from_fn(|i| ssim_masked(&on_white(&fit.renders[i]), &views[i].image, masks[i])),
+            photo_psnr: std::array::from_fn(|i| psnr_masked(&on_white(&fit.renders[i]), &views[i].image, masks[i])),
+            mask_iou: auto.then(|| std::array::from_fn(|i| mask_iou(&views[i].mask, masks[i]))),
+            auto_seconds,
+            seconds,
         };
         each(&row);
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// A render composed on white, as the catalog photos are.
+pub fn on_white(render: &image::RgbaImage) -> image::RgbImage {
+    let mut white = image::RgbaImage::from_pixel(render.width(), render.height(), image::Rgba([255, 255, 255, 255]));
+    image::imageops::overlay(&mut white, render, 0, 0);
+    image::DynamicImage::ImageRgba8(white).to_rgb8()
 }

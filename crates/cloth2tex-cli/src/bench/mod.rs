@@ -1,7 +1,8 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
-mod fit;
+pub mod fit;
 mod raster;
+mod synthetic;
 
 use std::time::Instant;
 
@@ -22,16 +23,21 @@ pub enum BenchCommand {
         json: bool,
     },
     /// Fit every pair of a catalog folder (with its masks and landmarks) and print IoU per pair.
-    Fit {
-        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks + landmarks.
-        #[arg(long, default_value = "../shared/catalog")]
-        catalog: std::path::PathBuf,
+    Fit(CatalogArgs),
+    /// Fit every pair of a catalog folder from the bare photos (automatic
+    /// masks and landmarks) and score masks, landmarks and fits against the hand-made ones.
+    Auto(CatalogArgs),
+    /// Fit renders of random template variants with a known texture and score the recovered texture (SSIM, PSNR).
+    Synthetic {
+        /// Templates, comma separated, or `all`.
+        #[arg(long, default_value = "all")]
+        templates: String,
+        /// Samples (seeds 0..N) per template.
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
         /// Silhouette-matching steps.
         #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
         steps: usize,
-        /// Also write each fit's outputs under this folder.
-        #[arg(long)]
-        out: Option<std::path::PathBuf>,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -45,6 +51,26 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Arguments of the catalog benchmarks.
+#[derive(clap::Args)]
+pub struct CatalogArgs {
+    /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks + landmarks.
+    #[arg(long, default_value = "../shared/catalog")]
+    catalog: std::path::PathBuf,
+    /// Silhouette-matching steps.
+    #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
+    steps: usize,
+    /// Working resolution of silhouette matching (pixels).
+    #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().work_size)]
+    work_size: u32,
+    /// Also write each fit's outputs under this folder.
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -80,23 +106,32 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
-        BenchCommand::Fit { catalog, steps, out, json } => {
-            let rows = fit::run(&catalog, steps, out.as_deref(), |r| {
+        BenchCommand::Fit(args) => catalog(args, false),
+        BenchCommand::Auto(args) => catalog(args, true),
+        BenchCommand::Synthetic { templates, seeds, steps, json } => {
+            let names: Vec<String> = if templates == "all" {
+                library::names().iter().map(|n| n.to_string()).collect()
+            } else {
+                templates.split(',').map(|s| s.trim().to_string()).collect()
+            };
+            let scratch = std::env::temp_dir().join(format!("cloth2tex-bench-synthetic-{}", std::process::id()));
+            let config = cloth2tex_fit::FitConfig { steps, ..Default::default() };
+            let rows = synthetic::run(&names, seeds, &config, &scratch, |r| {
                 if !json {
-                    let lm = |e: Option<f32>| e.map_or("-".to_string(), |v| format!("{v:.1}"));
                     println!(
-                        "{:<28} IoU front {:.3} back {:.3}  landmarks {:>5} {:>5} px  {:5.1} s",
-                        r.pair, r.iou[0], r.iou[1], lm(r.landmark_error_px[0]), lm(r.landmark_error_px[1]), r.seconds
+                        "{:<12} seed {:<3} IoU {:.3} {:.3}  texture SSIM {:.3}  PSNR {:5.2} dB  observed {:3.0}%  {:5.1} s",
+                        r.template, r.seed, r.iou[0], r.iou[1], r.ssim, r.psnr, 100.0 * r.observed_fraction, r.seconds
                     );
                 }
-            })?;
-            let n = rows.len().max(1) as f32;
-            let mean = |k: usize| rows.iter().map(|r| r.iou[k]).sum::<f32>() / n;
-            let secs = rows.iter().map(|r| r.seconds).sum::<f64>() / n as f64;
+            });
+            std::fs::remove_dir_all(&scratch).ok();
+            let rows = rows?;
+            let n = rows.len().max(1) as f64;
+            let (ssim, psnr) = (rows.iter().map(|r| r.ssim).sum::<f64>() / n, rows.iter().map(|r| r.psnr).sum::<f64>() / n);
             if json {
-                println!("{}", serde_json::json!({"pairs": rows, "mean_iou_front": mean(0), "mean_iou_back": mean(1), "mean_seconds": secs}));
+                println!("{}", serde_json::json!({"samples": rows, "mean_ssim": ssim, "mean_psnr": psnr}));
             } else {
-                println!("mean over {} pairs: IoU front {:.3}, back {:.3} (target 0.96); {secs:.1} s per fit", rows.len(), mean(0), mean(1));
+                println!("mean over {} samples: SSIM {ssim:.3} (target 0.85), PSNR {psnr:.2} dB (target 24)", rows.len());
             }
             Ok(())
         }
@@ -115,4 +150,68 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// Runs `bench fit` (`auto` false) or `bench auto` and prints the figures.
+fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
+    let json = args.json;
+    let opt = |e: Option<f32>, digits: usize| e.map_or("-".to_string(), |v| format!("{v:.digits$}"));
+    let config = cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, ..Default::default() };
+    let rows = fit::run(&args.catalog, &config, auto, args.out.as_deref(), |r| {
+        if json {
+            return;
+        }
+        let masks = r.mask_iou.map_or(String::new(), |m| format!("  mask IoU {:.3} {:.3}", m[0], m[1]));
+        println!(
+            "{:<28} IoU front {:.3} back {:.3}  landmarks {:>5} {:>5} px ({}% {}% of width){masks}  {:5.1} s",
+            r.pair,
+            r.iou[0],
+            r.iou[1],
+            opt(r.landmark_error_px[0], 1),
+            opt(r.landmark_error_px[1], 1),
+            opt(r.landmark_error_pct[0], 1),
+            opt(r.landmark_error_pct[1], 1),
+            r.seconds + r.auto_seconds
+        );
+    })?;
+    let n = rows.len().max(1) as f32;
+    let mean = |f: &dyn Fn(&fit::PairFigures) -> f32| rows.iter().map(f).sum::<f32>() / n;
+    let iou = [mean(&|r| r.iou[0]), mean(&|r| r.iou[1])];
+    let lm_pct = mean(&|r| (r.landmark_error_pct[0].unwrap_or(0.0) + r.landmark_error_pct[1].unwrap_or(0.0)) / 2.0);
+    let secs = mean(&|r| r.seconds as f32);
+    let auto_secs = mean(&|r| r.auto_seconds as f32);
+    let mask_iou = [mean(&|r| r.mask_iou.map_or(0.0, |m| m[0])), mean(&|r| r.mask_iou.map_or(0.0, |m| m[1]))];
+    if json {
+        let mut doc = serde_json::json!({"pairs": rows, "mean_iou_front": iou[0], "mean_iou_back": iou[1],
+            "mean_landmark_error_pct": lm_pct, "mean_seconds": secs});
+        if auto {
+            doc["mean_mask_iou"] = serde_json::json!((mask_iou[0] + mask_iou[1]) / 2.0);
+            doc["mean_auto_seconds"] = serde_json::json!(auto_secs);
+        }
+        println!("{doc}");
+    } else if auto {
+        println!(
+            "mean over {} pairs: automatic mask IoU {:.3} (target 0.97); landmark error {lm_pct:.2}% of the width (target 3%); \
+             fit IoU front {:.3}, back {:.3} (target 0.95); automatic inputs {auto_secs:.2} s per pair (target 1 s); fit {secs:.1} s",
+            rows.len(),
+            (mask_iou[0] + mask_iou[1]) / 2.0,
+            iou[0],
+            iou[1]
+        );
+    } else {
+        println!(
+            "mean over {} pairs: IoU front {:.3}, back {:.3} (target 0.96); landmark error {lm_pct:.2}% of the width; {secs:.1} s per fit",
+            rows.len(),
+            iou[0],
+            iou[1]
+        );
+    }
+    Ok(())
+}
+
+/// Fits every pair of a catalog folder with its masks and landmarks (the
+/// default configuration) and returns the figures per pair as JSON.
+pub fn real_pairs(root: &std::path::Path) -> Result<serde_json::Value> {
+    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
+    Ok(serde_json::to_value(rows)?)
 }

@@ -1,0 +1,188 @@
+//! `cloth2tex batch`: `fit` over a manifest of photo pairs (CSV or JSONL),
+//! past failures, skipping items already done, sharded across machines.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use cloth2tex_fit::FitConfig;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
+
+use crate::fit_cmd::{fit_into, load_template, Show};
+use crate::output::staged;
+
+/// Arguments of `cloth2tex batch`.
+#[derive(Args)]
+pub struct BatchArgs {
+    /// Manifest: `.csv` with a header row, or `.jsonl` (one JSON object per
+    /// line). Fields as `fit`'s flags: `front`, `back`, `category` or
+    /// `template` + `template_landmarks`, optional `id`, `front_mask`,
+    /// `back_mask`, `front_landmarks`, `back_landmarks`, `texture_size`,
+    /// `steps`. Paths are relative to the manifest.
+    manifest: PathBuf,
+    /// Output folder: one sub-folder per item, and `summary.json`.
+    #[arg(long)]
+    out: PathBuf,
+    /// Items fitted at once.
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
+    #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
+    shard: Option<(usize, usize)>,
+}
+
+/// One manifest line.
+#[derive(Deserialize, Clone)]
+struct Item {
+    id: Option<String>,
+    front: PathBuf,
+    back: PathBuf,
+    category: Option<String>,
+    front_mask: Option<PathBuf>,
+    back_mask: Option<PathBuf>,
+    front_landmarks: Option<PathBuf>,
+    back_landmarks: Option<PathBuf>,
+    template: Option<PathBuf>,
+    template_landmarks: Option<PathBuf>,
+    texture_size: Option<u32>,
+    steps: Option<usize>,
+}
+
+/// What happened to one item, as written to `summary.json`.
+#[derive(Serialize)]
+struct Outcome {
+    id: String,
+    status: &'static str,
+    iou: Option<[f32; 2]>,
+    seconds: f64,
+    error: Option<String>,
+}
+
+/// Reads the manifest's items (line numbers start at 1, after a CSV header).
+fn read_manifest(path: &Path) -> Result<Vec<Item>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the manifest", path.display()))?;
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let mut items: Vec<Item> = match ext.as_str() {
+        "csv" => csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes())
+            .deserialize()
+            .enumerate()
+            .map(|(i, r)| r.with_context(|| format!("{}: line {}: bad item", path.display(), i + 2)))
+            .collect::<Result<_>>()?,
+        "jsonl" | "json" | "ndjson" => text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty())
+            .map(|(i, l)| serde_json::from_str(l).with_context(|| format!("{}: line {}: bad item", path.display(), i + 1)))
+            .collect::<Result<_>>()?,
+        _ => bail!("{}: a manifest is a .csv or .jsonl file", path.display()),
+    };
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut seen = std::collections::BTreeSet::new();
+    for (n, item) in items.iter_mut().enumerate() {
+        let id = item.id.clone().filter(|s| !s.is_empty()).unwrap_or_else(|| format!("item-{:05}", n + 1));
+        if id.contains(['/', '\\']) || id.starts_with('.') || !seen.insert(id.clone()) {
+            bail!("{}: item {}: id `{id}` is repeated or not a plain folder name", path.display(), n + 1);
+        }
+        item.id = Some(id);
+        for p in [&mut item.front, &mut item.back] {
+            *p = base.join(&*p);
+        }
+        for p in [&mut item.front_mask, &mut item.back_mask, &mut item.front_landmarks, &mut item.back_landmarks, &mut item.template, &mut item.template_landmarks]
+            .into_iter()
+            .flatten()
+        {
+            *p = base.join(&*p);
+        }
+    }
+    Ok(items)
+}
+
+/// Fits one item into `out/<id>`; an item whose `report.json` exists is skipped.
+fn process(item: &Item, out: &Path) -> Outcome {
+    let id = item.id.clone().expect("ids are set when reading");
+    let dir = out.join(&id);
+    let start = Instant::now();
+    let outcome = |status, iou, error| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error };
+    if let Some(iou) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_iou(&t)) {
+        return outcome("skipped", Some(iou), None);
+    }
+    let result = (|| -> Result<[f32; 2]> {
+        let template = load_template(item.category.as_deref(), item.template.as_deref(), item.template_landmarks.as_deref())?;
+        let d = FitConfig::default();
+        let config = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
+        let paths = [
+            Some(item.front.clone()),
+            Some(item.back.clone()),
+            item.front_mask.clone(),
+            item.back_mask.clone(),
+            item.front_landmarks.clone(),
+            item.back_landmarks.clone(),
+        ];
+        let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, Show { bars: false, warnings: false }))?;
+        Ok(fit.report.iou)
+    })();
+    match result {
+        Ok(iou) => outcome("done", Some(iou), None),
+        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": "))),
+    }
+}
+
+/// The IoU of a finished item's report.
+fn done_iou(report: &str) -> Option<[f32; 2]> {
+    let v: serde_json::Value = serde_json::from_str(report).ok()?;
+    let iou = v.get("iou")?;
+    Some([iou.get(0)?.as_f64()? as f32, iou.get(1)?.as_f64()? as f32])
+}
+
+/// Runs `cloth2tex batch`.
+pub fn run(args: BatchArgs) -> Result<()> {
+    let all = read_manifest(&args.manifest)?;
+    let items = cloth2tex_fit::shard::take_shard(all, args.shard);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("{}: cannot create folder", args.out.display()))?;
+    let bar = ProgressBar::new(items.len() as u64)
+        .with_style(ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
+        .with_prefix("batch");
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<(usize, Outcome)>> = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..args.jobs.clamp(1, items.len().max(1)) {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(item) = items.get(k) else { break };
+                let o = process(item, &args.out);
+                bar.set_message(format!("{} {}", o.id, o.status));
+                bar.inc(1);
+                results.lock().expect("results").push((k, o));
+            });
+        }
+    });
+    bar.finish();
+    let mut results = results.into_inner().expect("results");
+    results.sort_by_key(|(k, _)| *k);
+    let outcomes: Vec<Outcome> = results.into_iter().map(|(_, o)| o).collect();
+    let summary = args.out.join("summary.json");
+    std::fs::write(&summary, serde_json::to_string_pretty(&outcomes)?).with_context(|| format!("{}: cannot write", summary.display()))?;
+    print_table(&outcomes);
+    println!("wrote {}", summary.display());
+    let failed = outcomes.iter().filter(|o| o.status == "failed").count();
+    if failed > 0 {
+        bail!("{failed} of {} items failed (see {})", outcomes.len(), summary.display());
+    }
+    Ok(())
+}
+
+fn print_table(outcomes: &[Outcome]) {
+    println!("{:<24} {:<8} {:>9} {:>9} {:>8}  error", "item", "status", "IoU front", "IoU back", "seconds");
+    for o in outcomes {
+        let iou = |k: usize| o.iou.map_or("-".into(), |i| format!("{:.3}", i[k]));
+        println!("{:<24} {:<8} {:>9} {:>9} {:>8.1}  {}", o.id, o.status, iou(0), iou(1), o.seconds, o.error.as_deref().unwrap_or(""));
+    }
+    let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();
+    println!("{} done, {} skipped, {} failed", count("done"), count("skipped"), count("failed"));
+}

@@ -1,0 +1,259 @@
+//! `cloth2tex eval`: the paper's comparison table (texture recovery x
+//! inpainting, SSIM and PSNR against the ground truth) over a synthetic test
+//! set from `cargo xtask gen-data`, and fit figures on real catalog pairs.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use cloth2tex_eval::{score, tps_texture, Scores, TpsView};
+use cloth2tex_fit::View;
+use cloth2tex_inpaint::{inpaint, Method};
+use cloth2tex_synthetic::Scene;
+use image::{imageops, GrayImage, Rgba, RgbaImage};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use crate::output::staged;
+
+/// Arguments of `cloth2tex eval`.
+#[derive(Args)]
+pub struct EvalArgs {
+    /// A synthetic set from `cargo xtask gen-data` (its `manifest.jsonl`).
+    #[arg(long)]
+    data: PathBuf,
+    /// Report folder: `report.md`, `report.json`, image grids.
+    #[arg(long)]
+    out: PathBuf,
+    /// Texture recovery methods: `tps`, `phase1`.
+    #[arg(long, value_delimiter = ',', default_value = "tps,phase1")]
+    methods: Vec<String>,
+    /// Inpainting methods: `none`, `ns`, `pix2pixhd`.
+    #[arg(long, value_delimiter = ',', default_value = "none,ns")]
+    inpaint: Vec<String>,
+    /// Also fit the real pairs of this catalog folder (laid out like
+    /// `../shared/catalog`) and report their fit figures.
+    #[arg(long)]
+    real: Option<PathBuf>,
+}
+
+/// One row of the table.
+#[derive(Serialize, Clone)]
+struct Row {
+    recovery: String,
+    inpainting: String,
+    category: String,
+    samples: usize,
+    ssim: f64,
+    psnr: f64,
+    ssim_whole: f64,
+    psnr_whole: f64,
+    seconds: f64,
+}
+
+/// Sums of scores of one (recovery, inpainting, category).
+#[derive(Default)]
+struct Acc {
+    n: usize,
+    s: Scores,
+    seconds: f64,
+}
+
+impl Acc {
+    fn add(&mut self, s: &Scores, seconds: f64) {
+        self.n += 1;
+        self.s.ssim += s.ssim;
+        self.s.psnr += s.psnr;
+        self.s.ssim_whole += s.ssim_whole;
+        self.s.psnr_whole += s.psnr_whole;
+        self.seconds += seconds;
+    }
+
+    fn row(&self, recovery: &str, inpainting: &str, category: &str) -> Row {
+        let n = self.n.max(1) as f64;
+        Row {
+            recovery: recovery.into(),
+            inpainting: inpainting.into(),
+            category: category.into(),
+            samples: self.n,
+            ssim: self.s.ssim / n,
+            psnr: self.s.psnr / n,
+            ssim_whole: self.s.ssim_whole / n,
+            psnr_whole: self.s.psnr_whole / n,
+            seconds: self.seconds / n,
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<image::DynamicImage> {
+    image::open(path).with_context(|| format!("{}: cannot read", path.display()))
+}
+
+/// The samples of a gen-data manifest that finished: (folder, meta).
+fn samples(data: &Path) -> Result<Vec<(PathBuf, serde_json::Value)>> {
+    let manifest = data.join("manifest.jsonl");
+    let text = std::fs::read_to_string(&manifest).with_context(|| format!("{}: cannot read (make the set with `cargo xtask gen-data`)", manifest.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(line).with_context(|| format!("{}: line {}: not JSON", manifest.display(), i + 1))?;
+        if v["status"] == "done" {
+            let dir = data.join(v["dir"].as_str().with_context(|| format!("{}: line {}: no `dir`", manifest.display(), i + 1))?);
+            out.push((dir, v));
+        }
+    }
+    if out.is_empty() {
+        bail!("{}: no finished samples", manifest.display());
+    }
+    Ok(out)
+}
+
+/// A view of a sample for the TPS baseline: photo, mask from alpha, the landmarks Phase I was given.
+fn sample_view(dir: &Path, side: &str) -> Result<View> {
+    let noisy = dir.join(format!("{side}_landmarks_noisy.json"));
+    let lm = if noisy.is_file() { noisy } else { dir.join(format!("{side}_landmarks.json")) };
+    Ok(View::load(&dir.join(format!("{side}.png")), None, Some(&lm), &mut |_| {})?)
+}
+
+/// Recovered textures of one sample: method name -> (texture, observed mask, seconds).
+fn recover(dir: &Path, meta: &serde_json::Value, methods: &[String]) -> Result<Vec<(String, RgbaImage, GrayImage, f64)>> {
+    let mut out = Vec::new();
+    for m in methods {
+        match m.as_str() {
+            "phase1" => {
+                let tex = load(&dir.join("coarse.png"))?.to_rgba8();
+                let observed = load(&dir.join("observed_mask.png"))?.to_luma8();
+                out.push((m.clone(), tex, observed, meta["seconds"]["phase1"].as_f64().unwrap_or(0.0)));
+            }
+            "tps" => {
+                let start = Instant::now();
+                let category = meta["category"].as_str().context("meta has no category")?;
+                let seed = meta["seed"].as_u64().context("meta has no seed")?;
+                let scene = Scene::new(category, &[], Some(seed), 512)?;
+                let (front, back) = (sample_view(dir, "front")?, sample_view(dir, "back")?);
+                let (fv, bv) = (tps_view(&front), tps_view(&back));
+                let size = load(&dir.join("fine.png"))?.width();
+                let (tex, observed) = tps_texture(&scene.template, [&fv, &bv], size);
+                out.push((m.clone(), tex, observed, start.elapsed().as_secs_f64()));
+            }
+            other => bail!("unknown recovery method `{other}` (tps, phase1)"),
+        }
+    }
+    Ok(out)
+}
+
+fn tps_view(v: &View) -> TpsView<'_> {
+    TpsView { image: &v.image, mask: &v.mask, landmarks: &v.landmarks }
+}
+
+fn inpaint_methods(names: &[String]) -> Result<Vec<Method>> {
+    let mut out = Vec::new();
+    for n in names {
+        match n.as_str() {
+            "none" => out.push(Method::None),
+            "ns" => out.push(Method::Diffusion),
+            "pix2pixhd" => eprintln!("note: pix2pixhd skipped: no trained inpainting model in this build (see the Phase II issue)"),
+            other => bail!("unknown inpainting method `{other}` (none, ns, pix2pixhd)"),
+        }
+    }
+    Ok(out)
+}
+
+/// Side-by-side grid of textures with a white gap.
+fn grid(tiles: &[RgbaImage]) -> RgbaImage {
+    let (w, h) = (tiles.iter().map(|t| t.width()).max().unwrap_or(1), tiles.iter().map(|t| t.height()).max().unwrap_or(1));
+    let mut out = RgbaImage::from_pixel((w + 8) * tiles.len() as u32, h, Rgba([255, 255, 255, 255]));
+    for (i, t) in tiles.iter().enumerate() {
+        imageops::overlay(&mut out, t, (i as u32 * (w + 8)) as i64, 0);
+    }
+    out
+}
+
+/// Runs `cloth2tex eval`.
+pub fn run(args: EvalArgs) -> Result<()> {
+    let list = samples(&args.data)?;
+    let methods = inpaint_methods(&args.inpaint)?;
+    let bar = ProgressBar::new(list.len() as u64)
+        .with_style(ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg} ({eta})").expect("style").progress_chars("=> "))
+        .with_prefix("eval");
+    let mut acc: BTreeMap<(String, String, String), Acc> = BTreeMap::new();
+    let mut grids: BTreeMap<String, RgbaImage> = BTreeMap::new();
+    for (dir, meta) in &list {
+        let category = meta["category"].as_str().unwrap_or("?").to_string();
+        bar.set_message(category.clone());
+        let truth = load(&dir.join("fine.png"))?.to_rgba8();
+        let panels = load(&dir.join("uv_mask.png"))?.to_luma8();
+        let mut tiles = vec![truth.clone()];
+        for (rec, tex, observed, secs) in recover(dir, meta, &args.methods)? {
+            for &m in &methods {
+                let start = Instant::now();
+                let done = inpaint(&tex, &observed, &panels, m);
+                let seconds = secs + start.elapsed().as_secs_f64();
+                let s = score(&done, &truth, &panels);
+                for cat in [category.clone(), "all".to_string()] {
+                    acc.entry((rec.clone(), m.name().to_string(), cat)).or_default().add(&s, seconds);
+                }
+                if m == Method::None || m == *methods.last().expect("a method") {
+                    tiles.push(done);
+                }
+            }
+        }
+        grids.entry(category).or_insert_with(|| grid(&tiles));
+        bar.inc(1);
+    }
+    bar.finish();
+    let rows: Vec<Row> = acc.iter().map(|((r, i, c), a)| a.row(r, i, c)).collect();
+    let real = match &args.real {
+        Some(root) => Some(crate::bench::real_pairs(root)?),
+        None => None,
+    };
+    staged(&args.out, |dir| {
+        for (cat, g) in &grids {
+            g.save(dir.join(format!("grid_{cat}.png")))?;
+        }
+        let doc = serde_json::json!({"data": args.data, "rows": rows, "real": real});
+        std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&doc)?)?;
+        std::fs::write(dir.join("report.md"), markdown(&rows, real.as_ref(), list.len()))?;
+        Ok(())
+    })?;
+    print!("{}", markdown(&rows, real.as_ref(), list.len()));
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// The report as Markdown: the overall table in the paper's layout, then per category.
+fn markdown(rows: &[Row], real: Option<&serde_json::Value>, n: usize) -> String {
+    let mut s = format!("# cloth2tex evaluation\n\n{n} synthetic samples; SSIM and PSNR inside the UV panels (whole texture in brackets).\n\n");
+    s += "| recovery | inpainting | SSIM | PSNR (dB) | seconds |\n| --- | --- | --- | --- | --- |\n";
+    for r in rows.iter().filter(|r| r.category == "all") {
+        s += &format!(
+            "| {} | {} | {:.3} ({:.3}) | {:.2} ({:.2}) | {:.2} |\n",
+            r.recovery, r.inpainting, r.ssim, r.ssim_whole, r.psnr, r.psnr_whole, r.seconds
+        );
+    }
+    s += "\n## Per category\n\n| category | recovery | inpainting | samples | SSIM | PSNR (dB) |\n| --- | --- | --- | --- | --- | --- |\n";
+    for r in rows.iter().filter(|r| r.category != "all") {
+        s += &format!("| {} | {} | {} | {} | {:.3} | {:.2} |\n", r.category, r.recovery, r.inpainting, r.samples, r.ssim, r.psnr);
+    }
+    if let Some(real) = real {
+        s += "\n## Real pairs (fit with their masks and landmarks)\n\n| pair | IoU front | IoU back | landmark error (px) | photo SSIM | photo PSNR (dB) |\n| --- | --- | --- | --- | --- | --- |\n";
+        for p in real.as_array().into_iter().flatten() {
+            s += &format!(
+                "| {} | {:.3} | {:.3} | {} | {:.3} | {:.2} |\n",
+                p["pair"].as_str().unwrap_or(""),
+                p["iou"][0].as_f64().unwrap_or(0.0),
+                p["iou"][1].as_f64().unwrap_or(0.0),
+                p["landmark_error_px"][0].as_f64().map_or("-".into(), |v| format!("{v:.1}")),
+                mean2(&p["photo_ssim"]),
+                mean2(&p["photo_psnr"])
+            );
+        }
+    }
+    s
+}
+
+/// The mean of a two-element JSON array of numbers.
+fn mean2(v: &serde_json::Value) -> f64 {
+    (v[0].as_f64().unwrap_or(0.0) + v[1].as_f64().unwrap_or(0.0)) / 2.0
+}

@@ -1,0 +1,54 @@
+//! Evaluation of cloth2tex: the TPS-warping baseline of texture recovery and
+//! the scores (SSIM, PSNR) of recovered textures against their ground truth,
+//! inside the UV panels and over the whole texture.
+
+pub mod tps;
+mod tps_texture;
+
+use image::{imageops, DynamicImage, GrayImage, RgbImage, RgbaImage};
+use serde::Serialize;
+
+pub use tps_texture::{tps_texture, TpsView};
+
+/// Scores of one texture against its ground truth.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Scores {
+    /// SSIM inside the UV panels.
+    pub ssim: f64,
+    /// PSNR (dB) inside the UV panels.
+    pub psnr: f64,
+    /// SSIM over the whole texture.
+    pub ssim_whole: f64,
+    /// PSNR (dB) over the whole texture.
+    pub psnr_whole: f64,
+}
+
+/// An RGBA texture as RGB on black (texels outside the panels are transparent in both).
+pub fn rgb(texture: &RgbaImage) -> RgbImage {
+    let mut black = RgbaImage::from_pixel(texture.width(), texture.height(), image::Rgba([0, 0, 0, 255]));
+    imageops::overlay(&mut black, texture, 0, 0);
+    DynamicImage::ImageRgba8(black).to_rgb8()
+}
+
+/// Scores `texture` against `truth` (both composed on black outside the
+/// panels), inside `panels` and over the whole image.
+pub fn score(texture: &RgbaImage, truth: &RgbaImage, panels: &GrayImage) -> Scores {
+    let (a, b) = (rgb(&mask_out(texture, panels)), rgb(&mask_out(truth, panels)));
+    Scores {
+        ssim: cloth2tex_metrics::ssim_masked(&a, &b, panels),
+        psnr: cloth2tex_metrics::psnr_masked(&a, &b, panels),
+        ssim_whole: cloth2tex_metrics::ssim(&a, &b),
+        psnr_whole: cloth2tex_metrics::psnr(&a, &b),
+    }
+}
+
+/// `texture` made transparent outside `panels`.
+fn mask_out(texture: &RgbaImage, panels: &GrayImage) -> RgbaImage {
+    let mut t = texture.clone();
+    for (p, m) in t.pixels_mut().zip(panels.pixels()) {
+        if m[0] <= 127 {
+            p[3] = 0;
+        }
+    }
+    t
+}

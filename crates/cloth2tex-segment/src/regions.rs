@@ -1,0 +1,124 @@
+//! Connected regions of a binary mask (row-major `Vec<bool>`, 4-connectivity).
+
+use std::collections::VecDeque;
+
+fn neighbours(i: usize, w: u32, h: u32) -> impl Iterator<Item = usize> {
+    let (w, h) = (w as usize, h as usize);
+    let (x, y) = (i % w, i / w);
+    [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)].into_iter().flatten()
+}
+
+fn is_border(i: usize, w: u32, h: u32) -> bool {
+    let (w, h) = (w as usize, h as usize);
+    let (x, y) = (i % w, i / w);
+    x == 0 || y == 0 || x + 1 == w || y + 1 == h
+}
+
+/// Flood fill from `seeds` through pixels where `pass` holds; returns the reached set.
+fn flood(w: u32, h: u32, seeds: impl Iterator<Item = usize>, pass: impl Fn(usize) -> bool) -> Vec<bool> {
+    let mut seen = vec![false; (w * h) as usize];
+    let mut queue: VecDeque<usize> = VecDeque::new();
+    for s in seeds {
+        if pass(s) && !seen[s] {
+            seen[s] = true;
+            queue.push_back(s);
+        }
+    }
+    while let Some(i) = queue.pop_front() {
+        for j in neighbours(i, w, h) {
+            if !seen[j] && pass(j) {
+                seen[j] = true;
+                queue.push_back(j);
+            }
+        }
+    }
+    seen
+}
+
+fn border_pixels(w: u32, h: u32) -> impl Iterator<Item = usize> {
+    (0..(w * h) as usize).filter(move |&i| is_border(i, w, h))
+}
+
+/// Pixels NOT reachable from the image border through pixels where `background` holds.
+pub fn not_reachable_from_border(w: u32, h: u32, background: impl Fn(usize) -> bool) -> Vec<bool> {
+    flood(w, h, border_pixels(w, h), background).into_iter().map(|b| !b).collect()
+}
+
+/// Clears bands of rows (from the top and bottom) and columns (from the
+/// left and right) that are almost entirely foreground: banners and strips
+/// along the image border, not part of a garment that sits inside the frame.
+pub fn clear_border_bands(mask: &mut [bool], w: u32, h: u32, share: f32) {
+    let (wu, hu) = (w as usize, h as usize);
+    let row_full = |m: &[bool], y: usize| m[y * wu..(y + 1) * wu].iter().filter(|&&b| b).count() as f32 >= share * w as f32;
+    let col_full = |m: &[bool], x: usize| (0..hu).filter(|&y| m[y * wu + x]).count() as f32 >= share * h as f32;
+    for rows in [Box::new(0..hu) as Box<dyn Iterator<Item = usize>>, Box::new((0..hu).rev())] {
+        for y in rows.take_while(|&y| row_full(mask, y)).collect::<Vec<_>>() {
+            mask[y * wu..(y + 1) * wu].iter_mut().for_each(|b| *b = false);
+        }
+    }
+    for cols in [Box::new(0..wu) as Box<dyn Iterator<Item = usize>>, Box::new((0..wu).rev())] {
+        for x in cols.take_while(|&x| col_full(mask, x)).collect::<Vec<_>>() {
+            (0..hu).for_each(|y| mask[y * wu + x] = false);
+        }
+    }
+}
+
+/// The largest 4-connected component of `mask`, or `None` if it is empty.
+pub fn largest_component(mask: &[bool], w: u32, h: u32) -> Option<Vec<bool>> {
+    let mut label = vec![u32::MAX; mask.len()];
+    let (mut best, mut best_size, mut next) = (None, 0usize, 0u32);
+    for start in 0..mask.len() {
+        if !mask[start] || label[start] != u32::MAX {
+            continue;
+        }
+        let (mut size, mut queue) = (0usize, VecDeque::from([start]));
+        label[start] = next;
+        while let Some(i) = queue.pop_front() {
+            size += 1;
+            for j in neighbours(i, w, h) {
+                if mask[j] && label[j] == u32::MAX {
+                    label[j] = next;
+                    queue.push_back(j);
+                }
+            }
+        }
+        if size > best_size {
+            (best, best_size) = (Some(next), size);
+        }
+        next += 1;
+    }
+    best.map(|b| label.iter().map(|&l| l == b).collect())
+}
+
+/// `mask` with every hole (background not connected to the border) filled.
+pub fn fill_holes(mask: &[bool], w: u32, h: u32) -> Vec<bool> {
+    not_reachable_from_border(w, h, |i| !mask[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(rows: &[&str]) -> (Vec<bool>, u32, u32) {
+        let h = rows.len() as u32;
+        let w = rows[0].len() as u32;
+        (rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(), w, h)
+    }
+
+    #[test]
+    fn holes_fill_and_the_largest_component_wins() {
+        let (m, w, h) = grid(&["......", ".####.", ".#..#.", ".####.", "......", "#....."]);
+        let filled = fill_holes(&m, w, h);
+        assert!(filled[2 * 6 + 2] && filled[2 * 6 + 3], "the hole is filled");
+        let big = largest_component(&filled, w, h).unwrap();
+        assert!(!big[5 * 6], "the lone pixel is dropped");
+        assert_eq!(big.iter().filter(|&&b| b).count(), 12);
+    }
+
+    #[test]
+    fn border_bands_are_cleared() {
+        let (mut m, w, h) = grid(&["......", "..##..", "..##..", "######", "######"]);
+        clear_border_bands(&mut m, w, h, 0.9);
+        assert_eq!(m.iter().filter(|&&b| b).count(), 4);
+    }
+}

@@ -1,0 +1,124 @@
+//! Synthetic catalog pairs: a template variant (shape parameters and
+//! blendshape weights, fixed or drawn from a seed), framed by front and back
+//! orthographic cameras, written as the files a renderer needs (`garment.obj`,
+//! `uv_mask.png`, `cameras.json`, landmark JSONs) and rendered with the
+//! built-in renderer into `front.png` / `back.png`.
+
+mod pattern;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use cloth2tex_fit::inputs::write_labelme;
+use cloth2tex_mesh::spec::SplitMix64;
+use cloth2tex_mesh::{library, BuildOptions, Mesh, Panel, Template};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
+use image::RgbaImage;
+use serde::Serialize;
+
+pub use pattern::pattern_texture;
+
+/// How a template was posed.
+#[derive(Clone, Debug, Serialize)]
+pub struct Pose {
+    /// Template name.
+    pub template: String,
+    /// Blendshape weights applied.
+    pub blendshapes: BTreeMap<String, f32>,
+    /// Shape parameters used.
+    pub shape: BTreeMap<String, f32>,
+    /// Seed of a random pose, if any.
+    pub seed: Option<u64>,
+}
+
+/// What `cameras.json` holds.
+#[derive(Serialize)]
+struct Cameras<'a> {
+    front: OrthoCamera,
+    back: OrthoCamera,
+    #[serde(flatten)]
+    pose: &'a Pose,
+}
+
+/// A posed template variant and the cameras that frame it.
+pub struct Scene {
+    /// The variant at rest (its UV layout is the one the texture lives on).
+    pub template: Template,
+    /// The posed mesh.
+    pub mesh: Mesh,
+    /// How it was posed.
+    pub pose: Pose,
+    /// Front and back cameras: one framing, garment centred with a 6% margin.
+    pub cameras: [OrthoCamera; 2],
+}
+
+impl Scene {
+    /// Template `name` posed by blendshape `weights`; with `seed`, the
+    /// missing weights are drawn in [0.1, 1.0] and the shape parameters
+    /// within their ranges. Images are `size` x `size`.
+    pub fn new(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32) -> Result<Self> {
+        let spec = library::spec(name)?;
+        let shape = seed.map_or_else(|| spec.default_shape(), |s| spec.random_shape(s));
+        let template = Template::build(&spec, &shape, &BuildOptions::default())?;
+        let mut chosen: BTreeMap<String, f32> = weights.iter().cloned().collect();
+        if let Some(s) = seed {
+            let mut rng = SplitMix64(s ^ 0x5EED);
+            for b in &template.blendshapes {
+                chosen.entry(b.name.clone()).or_insert(0.1 + 0.9 * rng.next_f32());
+            }
+        }
+        let list: Vec<(String, f32)> = chosen.iter().map(|(k, v)| (k.clone(), *v)).collect();
+        let mesh = template.posed(&list)?;
+        let (lo, hi) = mesh.bounds();
+        // One framing for both views, so the garment has the same size in each.
+        let front = OrthoCamera::framing(Panel::Front, lo, hi, size, size, 0.06);
+        let pose = Pose { template: name.to_string(), blendshapes: chosen, shape, seed };
+        Ok(Scene { template, mesh, pose, cameras: [front, front.flipped()] })
+    }
+
+    /// Writes what any renderer needs into `dir`: `garment.obj` +
+    /// `garment.mtl` (textured by `texture.png`), `uv_mask.png` (texels the
+    /// panels use, at `texture_size`), `cameras.json` and the projected
+    /// landmarks `front_landmarks.json` / `back_landmarks.json` (labelme).
+    pub fn write_layout(&self, dir: &Path, texture_size: u32) -> Result<()> {
+        for (cam, panel) in self.cameras.iter().zip(Panel::BOTH) {
+            let lm: BTreeMap<String, glam::Vec2> = self
+                .template
+                .landmarks
+                .view(panel)
+                .iter()
+                .map(|(l, &v)| (l.clone(), cam.project(self.mesh.positions[v as usize]).truncate()))
+                .collect();
+            let path = dir.join(format!("{}_landmarks.json", panel.name()));
+            write_labelme(&path, &lm, &format!("{}.png", panel.name()), cam.width, cam.height)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+        }
+        cloth2tex_mesh::io::obj::write(&self.mesh, dir, "garment", Some("texture.png"))?;
+        let uv = cloth2tex_fit::bake::UvRaster::new(&self.mesh, texture_size).used();
+        let path = dir.join("uv_mask.png");
+        uv.save(&path).with_context(|| format!("{}: cannot write", path.display()))?;
+        let info = Cameras { front: self.cameras[0], back: self.cameras[1], pose: &self.pose };
+        std::fs::write(dir.join("cameras.json"), serde_json::to_string_pretty(&info)?)?;
+        Ok(())
+    }
+
+    /// Renders the front and back views with `texture` (RGBA, emission
+    /// only, alpha = coverage, 3x3 supersampling).
+    pub fn render(&self, texture: &RgbaImage) -> [RgbaImage; 2] {
+        let opts = RenderOptions { material: Material::Texture(texture), shaded: false, supersample: 3 };
+        self.cameras.map(|cam| render(&self.mesh, &cam, &opts))
+    }
+
+    /// Writes the whole pair into `dir`: the layout files, `texture.png`,
+    /// and the built-in renders `front.png` / `back.png`.
+    pub fn write_pair(&self, dir: &Path, texture: &RgbaImage) -> Result<()> {
+        self.write_layout(dir, texture.width())?;
+        texture.save(dir.join("texture.png")).with_context(|| format!("{}: cannot write texture.png", dir.display()))?;
+        for (img, panel) in self.render(texture).iter().zip(Panel::BOTH) {
+            let path = dir.join(format!("{}.png", panel.name()));
+            img.save(&path).with_context(|| format!("{}: cannot write", path.display()))?;
+        }
+        Ok(())
+    }
+}

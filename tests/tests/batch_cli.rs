@@ -1,0 +1,87 @@
+//! `cloth2tex batch` and fits from bare photos (automatic masks and landmarks).
+
+mod common;
+
+use common::{run, shared, tmp};
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}
+
+#[test]
+fn batch_continues_past_failures_skips_done_items_and_shards() {
+    let dir = tmp("batch");
+    let tex = dir.join("tex.png");
+    image::RgbaImage::from_pixel(32, 32, image::Rgba([200, 40, 60, 255])).save(&tex).unwrap();
+    let pair = dir.join("pair");
+    let out = run(&["render", "--template", "skirt", "--texture", tex.to_str().unwrap(), "--size", "128", "--out", pair.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let manifest = dir.join("items.jsonl");
+    std::fs::write(
+        &manifest,
+        [
+            r#"{"id": "good", "front": "pair/front.png", "back": "pair/back.png", "category": "skirt", "front_landmarks": "pair/front_landmarks.json", "back_landmarks": "pair/back_landmarks.json", "steps": 10, "texture_size": 64}"#,
+            r#"{"id": "broken", "front": "pair/nope.png", "back": "pair/back.png", "category": "skirt", "steps": 10}"#,
+        ]
+        .join("\n"),
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let o = out_dir.to_str().unwrap();
+    let first = run(&["batch", manifest.to_str().unwrap(), "--out", o, "--jobs", "2"]);
+    assert!(!first.status.success(), "a failed item makes the exit non-zero");
+    let summary = json(&out_dir.join("summary.json"));
+    assert_eq!(summary[0]["id"], "good");
+    assert_eq!(summary[0]["status"], "done");
+    assert!(summary[0]["iou"][0].as_f64().unwrap() > 0.8, "{}", summary[0]);
+    assert_eq!(summary[1]["status"], "failed");
+    assert!(summary[1]["error"].as_str().unwrap().contains("nope.png"), "{}", summary[1]);
+    assert!(out_dir.join("good/garment.glb").is_file() && !out_dir.join("broken").exists());
+    // A rerun skips what is done; a shard takes every N-th item.
+    let again = run(&["batch", manifest.to_str().unwrap(), "--out", o, "--shard", "1/2"]);
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let summary = json(&out_dir.join("summary.json"));
+    assert_eq!(summary.as_array().unwrap().len(), 1);
+    assert_eq!(summary[0]["status"], "skipped");
+    let bad_shard = run(&["batch", manifest.to_str().unwrap(), "--out", o, "--shard", "3/2"]);
+    assert!(!bad_shard.status.success() && String::from_utf8_lossy(&bad_shard.stderr).contains("3/2"));
+}
+
+#[test]
+fn csv_manifest_paths_are_relative_to_it() {
+    let dir = tmp("batchcsv");
+    std::fs::write(dir.join("m.csv"), "id,front,back,category\nx,a.jpg,b.jpg,tshirt\n").unwrap();
+    let out = run(&["batch", dir.join("m.csv").to_str().unwrap(), "--out", dir.join("o").to_str().unwrap()]);
+    assert!(!out.status.success());
+    let summary = json(&dir.join("o/summary.json"));
+    let err = summary[0]["error"].as_str().unwrap();
+    assert!(err.contains(&dir.join("a.jpg").display().to_string()) && err.contains("no such file"), "{err}");
+}
+
+#[test]
+fn bare_catalog_photos_fit_with_automatic_masks_and_landmarks() {
+    let Some(shared) = shared() else { return };
+    let pair = shared.join("catalog/tshirt/tshirt-00");
+    let p = |f: &str| pair.join(f).to_string_lossy().into_owned();
+    let dir = tmp("bare").join("out");
+    let out = run(&["fit", "--front", &p("front.jpg"), "--back", &p("back.jpg"), "--category", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "60", "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = json(&dir.join("report.json"));
+    assert_eq!(r["masks"], serde_json::json!(["auto", "auto"]));
+    // The fitted silhouette against the hand-made mask the fit never saw.
+    let render = image::open(dir.join("front_render.png")).unwrap().to_rgba8();
+    let hand = image::open(pair.join("front_mask.png")).unwrap().to_luma8();
+    let iou = cloth2tex_metrics::iou(render.pixels().map(|p| p[3] > 127), hand.pixels().map(|p| p[0] > 127));
+    assert!(iou > 0.9, "IoU {iou}");
+    // Detected landmarks land near the hand-placed ones (5% of the width).
+    let detected = json(&dir.join("front_landmarks.json"));
+    let hand_lm = json(&pair.join("front_landmarks.json"));
+    let find = |doc: &serde_json::Value, label: &str| {
+        doc["shapes"].as_array().unwrap().iter().find(|s| s["label"] == label).map(|s| (s["points"][0][0].as_f64().unwrap(), s["points"][0][1].as_f64().unwrap()))
+    };
+    for label in ["lso", "rso", "lh", "rh"] {
+        let (a, b) = (find(&detected, label).unwrap(), find(&hand_lm, label).unwrap());
+        let d = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+        assert!(d < 0.05 * render.width() as f64, "{label}: {d:.1} px off");
+    }
+}

@@ -1,0 +1,70 @@
+//! `cargo xtask gen-data` end to end: Python texture synthesis, catalog
+//! renders (Blender where it is installed, else the built-in renderer),
+//! Phase I coarse textures, manifest, resume and determinism.
+
+mod common;
+
+use std::process::Command;
+
+use common::{blender_available, tmp, xtask};
+
+fn xtask_run<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> std::process::Output {
+    Command::new(xtask()).args(args).output().expect("run xtask")
+}
+
+#[test]
+fn data_gen_python_unit_tests_pass() {
+    let out = xtask_run(&["test-data-gen"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn gen_data_makes_a_complete_resumable_deterministic_set() {
+    let renderer = if blender_available("the Blender path of gen-data (using --renderer builtin)") { "blender" } else { "builtin" };
+    let dir = tmp("gendata");
+    let out_a = dir.join("a");
+    let args = |out: &std::path::Path, cats: &str| {
+        vec![
+            "gen-data".to_string(), "--out".into(), out.display().to_string(), "--categories".into(), cats.into(),
+            "--per-category".into(), "1".into(), "--seed".into(), "7".into(), "--split".into(), "test".into(),
+            "--renderer".into(), renderer.into(), "--steps".into(), "30".into(), "--texture-size".into(), "256".into(),
+        ]
+    };
+    let run = |v: Vec<String>| xtask_run(&v);
+    let out = run(args(&out_a, "tshirt,skirt"));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let manifest = std::fs::read_to_string(out_a.join("manifest.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = manifest.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2, "{manifest}");
+    for line in &lines {
+        assert_eq!(line["status"], "done");
+        let sample = out_a.join(line["dir"].as_str().unwrap());
+        for f in ["fine.png", "coarse.png", "observed_mask.png", "uv_mask.png", "front.png", "back.png", "meta.json"] {
+            assert!(sample.join(f).is_file(), "{}: missing {f}", sample.display());
+        }
+        let coarse = image::open(sample.join("coarse.png")).unwrap();
+        assert_eq!(coarse.width(), 256);
+        assert!(line["phase1_iou"][0].as_f64().unwrap() > 0.85, "{line}");
+        assert!(line["texture"]["family"].is_string(), "{line}");
+    }
+    // A rerun skips what is done and leaves the manifest as it was.
+    let again = run(args(&out_a, "tshirt,skirt"));
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stdout).contains("0 done, 2 skipped"), "{}", String::from_utf8_lossy(&again.stdout));
+    assert_eq!(std::fs::read_to_string(out_a.join("manifest.jsonl")).unwrap(), manifest);
+    // The same seed makes the same texture in another folder.
+    let out_b = dir.join("b");
+    assert!(run(args(&out_b, "tshirt")).status.success());
+    let fine = |d: &std::path::Path| std::fs::read(d.join("tshirt/tshirt-test-00000/fine.png")).unwrap();
+    assert_eq!(fine(&out_a), fine(&out_b), "same seed, same texture");
+}
+
+#[test]
+fn blender_agrees_with_the_builtin_renderer() {
+    if !blender_available("blender_agrees_with_the_builtin_renderer") {
+        return;
+    }
+    let dir = tmp("check-renderers");
+    let out = xtask_run(&["check-renderers", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+}
