@@ -11,7 +11,8 @@ fn report(dir: &std::path::Path) -> serde_json::Value {
 #[test]
 fn example_fit_writes_every_output() {
     let dir = tmp("example").join("out");
-    let out = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "40", "--quiet"]);
+    // Measured: IoU 0.98 with 80 steps (0.987 with the default 150, 0.94 with 60).
+    let out = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "80", "--quiet"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for f in [
         "garment.obj", "garment.mtl", "texture.png", "garment.glb", "observed_mask.png", "front_render.png", "back_render.png",

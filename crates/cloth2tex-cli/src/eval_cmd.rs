@@ -184,7 +184,11 @@ pub fn run(args: EvalArgs) -> Result<()> {
         bar.set_message(category.clone());
         let truth = load(&dir.join("fine.png"))?.to_rgba8();
         let panels = load(&dir.join("uv_mask.png"))?.to_luma8();
-        let mut tiles = vec![truth.clone()];
+        let mut shown = truth.clone();
+        for (p, m) in shown.pixels_mut().zip(panels.pixels()) {
+            p[3] = if m[0] > 127 { 255 } else { 0 };
+        }
+        let mut tiles = vec![shown];
         for (rec, tex, observed, secs) in recover(dir, meta, &args.methods)? {
             for &m in &methods {
                 let start = Instant::now();

@@ -54,8 +54,11 @@ pub struct Weights {
 }
 
 impl Default for Weights {
+    /// The paper's weights, except that ARAP stays at 50 instead of
+    /// decaying to 5: with less, the surface slides inside the silhouette
+    /// and the recovered texture is smeared (synthetic pairs: SSIM 0.59 vs 0.51).
     fn default() -> Self {
-        Weights { silhouette: 50.0, landmarks: 0.01, arap: 50.0, arap_end: 5.0, normal: 10.0, normal_end: 1.0 }
+        Weights { silhouette: 50.0, landmarks: 0.01, arap: 50.0, arap_end: 50.0, normal: 10.0, normal_end: 1.0 }
     }
 }
 

@@ -45,6 +45,12 @@ fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
     -(inter / (union + 1e-6)) + 1.0
 }
 
+/// First learning rate (radians for rotations; times the garment's extent for translations).
+const LR: f32 = 0.002;
+
+/// Final learning rate as a fraction of the first.
+const LR_END: f32 = 0.1;
+
 /// Weight of the penalty on vertices projected outside the working image,
 /// where the silhouette term cannot see (and so cannot pull back) them.
 const OUTSIDE_WEIGHT: f32 = 0.01;
@@ -75,7 +81,7 @@ pub fn fit(
     let n = deformer.node_count;
     let mut params = vec![0f32; n * 6];
     let mut adam = Adam::new(n * 6);
-    let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { 0.01 } else { 0.01 * extent }).collect();
+    let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { LR } else { LR * extent }).collect();
     let masks: Vec<Tensor<2>> = views
         .iter()
         .map(|v| {
@@ -131,7 +137,10 @@ pub fn fit(
         }
         let grads = loss.backward();
         let g = values(p.grad(&grads).expect("parameters have a gradient"));
-        adam.step(&mut params, &g, &lr);
+        // The step size decays with the same cosine: late steps refine
+        // instead of random-walking the nodes the silhouette does not see.
+        let scaled: Vec<f32> = lr.iter().map(|l| l * (LR_END + (1.0 - LR_END) * decay)).collect();
+        adam.step(&mut params, &g, &scaled);
         progress(step, value);
     }
     let p = Tensor::<2>::from_data(TensorData::new(best.1, [2 * n, 3]), device);

@@ -35,6 +35,9 @@ pub enum BenchCommand {
         /// Samples (seeds 0..N) per template.
         #[arg(long, default_value_t = 1)]
         seeds: u64,
+        /// Keep each sample's files (renders, known `texture.png`, `recovered.png`) under this folder.
+        #[arg(long)]
+        keep: Option<std::path::PathBuf>,
         /// Silhouette-matching steps.
         #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
         steps: usize,
@@ -108,23 +111,34 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
         }
         BenchCommand::Fit(args) => catalog(args, false),
         BenchCommand::Auto(args) => catalog(args, true),
-        BenchCommand::Synthetic { templates, seeds, steps, json } => {
+        BenchCommand::Synthetic { templates, seeds, keep, steps, json } => {
             let names: Vec<String> = if templates == "all" {
                 library::names().iter().map(|n| n.to_string()).collect()
             } else {
                 templates.split(',').map(|s| s.trim().to_string()).collect()
             };
-            let scratch = std::env::temp_dir().join(format!("cloth2tex-bench-synthetic-{}", std::process::id()));
+            let scratch = keep.clone().unwrap_or_else(|| std::env::temp_dir().join(format!("cloth2tex-bench-synthetic-{}", std::process::id())));
             let config = cloth2tex_fit::FitConfig { steps, ..Default::default() };
             let rows = synthetic::run(&names, seeds, &config, &scratch, |r| {
                 if !json {
                     println!(
-                        "{:<12} seed {:<3} IoU {:.3} {:.3}  texture SSIM {:.3}  PSNR {:5.2} dB  observed {:3.0}%  {:5.1} s",
-                        r.template, r.seed, r.iou[0], r.iou[1], r.ssim, r.psnr, 100.0 * r.observed_fraction, r.seconds
+                        "{:<12} seed {:<3} IoU {:.3} {:.3}  landmarks {:.1} px  aspect {:.2}  texture SSIM {:.3}  PSNR {:5.2} dB  observed {:3.0}%  {:5.1} s",
+                        r.template,
+                        r.seed,
+                        r.iou[0],
+                        r.iou[1],
+                        r.landmark_error_px[0].unwrap_or(f32::NAN),
+                        r.aspect,
+                        r.ssim,
+                        r.psnr,
+                        100.0 * r.observed_fraction,
+                        r.seconds
                     );
                 }
             });
-            std::fs::remove_dir_all(&scratch).ok();
+            if keep.is_none() {
+                std::fs::remove_dir_all(&scratch).ok();
+            }
             let rows = rows?;
             let n = rows.len().max(1) as f64;
             let (ssim, psnr) = (rows.iter().map(|r| r.ssim).sum::<f64>() / n, rows.iter().map(|r| r.psnr).sum::<f64>() / n);

@@ -27,6 +27,10 @@ pub struct SampleFigures {
     pub ssim: f64,
     /// PSNR (dB) of the recovered texture inside the observed texels.
     pub psnr: f64,
+    /// Height-to-width stretch chosen by automatic scaling (the truth is 1).
+    pub aspect: f32,
+    /// Mean landmark error (pixels), front and back.
+    pub landmark_error_px: [Option<f32>; 2],
     /// Share of the panels' texels observed.
     pub observed_fraction: f32,
     /// Seconds for the fit.
@@ -56,12 +60,16 @@ pub fn run(names: &[String], seeds: u64, config: &FitConfig, scratch: &Path, mut
             let fit = fitter.fit(&scene.template, &front, &back, &mut |_| {})?;
             let seconds = start.elapsed().as_secs_f64();
             let (a, b) = (on_white(&fit.texture), on_white(&known));
+            fit.texture.save(dir.join("recovered.png"))?;
+            fit.observed.save(dir.join("observed_mask.png"))?;
             let row = SampleFigures {
                 template: name.clone(),
                 seed,
                 iou: fit.report.iou,
                 ssim: ssim_masked(&a, &b, &fit.observed),
                 psnr: psnr_masked(&a, &b, &fit.observed),
+                aspect: fit.report.aspect,
+                landmark_error_px: fit.report.landmark_error_px,
                 observed_fraction: fit.report.observed_fraction,
                 seconds,
             };
