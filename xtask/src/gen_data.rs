@@ -7,11 +7,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use cloth2tex_fit::inputs::write_labelme;
+use cloth2tex_fit::shard::{run_queue, take_shard};
 use cloth2tex_fit::{FitConfig, Fitter, View};
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, Panel};
@@ -202,7 +202,7 @@ pub fn run(args: GenDataArgs) -> Result<()> {
         .flat_map(|c| (0..args.per_category).map(move |k| (c, k)))
         .map(|(c, k)| Job { category: c.clone(), id: format!("{c}-{split}-{k:05}"), seed: sample_seed(args.seed, args.split, c, k) })
         .collect();
-    let jobs = cloth2tex_fit::shard::take_shard(jobs, args.shard);
+    let jobs = take_shard(jobs, args.shard);
     if args.renderer == Renderer::Blender {
         blender()?;
     }
@@ -214,53 +214,43 @@ pub fn run(args: GenDataArgs) -> Result<()> {
     );
     bar.set_prefix("gen-data");
     let start = Instant::now();
-    let next = AtomicUsize::new(0);
     let made = AtomicUsize::new(0);
-    let outcomes: Mutex<Vec<(String, &'static str, Timings)>> = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..args.jobs.clamp(1, jobs.len().max(1)) {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::SeqCst);
-                let Some(job) = jobs.get(k) else { break };
-                let dir = args.out.join(&job.category).join(&job.id);
-                let (status, t) = if dir.join("meta.json").is_file() {
-                    ("skipped", Timings::default())
-                } else {
-                    match make_staged(job, &args, &python, &dir) {
-                        Ok(t) => ("done", t),
-                        Err(e) => {
-                            let err = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
-                            let _ = std::fs::create_dir_all(&dir);
-                            let _ = std::fs::write(dir.join("error.json"), json!({"id": job.id, "category": job.category, "error": err}).to_string());
-                            ("failed", Timings::default())
-                        }
-                    }
-                };
-                if status == "done" {
-                    made.fetch_add(1, Ordering::SeqCst);
-                }
-                let per_min = made.load(Ordering::SeqCst) as f64 / start.elapsed().as_secs_f64().max(1e-9) * 60.0;
-                bar.set_message(format!("{per_min:.1} samples/min"));
-                bar.inc(1);
-                outcomes.lock().expect("outcomes").push((job.id.clone(), status, t));
-            });
+    let make = |job: &Job| {
+        let dir = args.out.join(&job.category).join(&job.id);
+        if dir.join("meta.json").is_file() {
+            return (job.id.clone(), "skipped", Timings::default());
         }
+        match make_staged(job, &args, &python, &dir) {
+            Ok(t) => (job.id.clone(), "done", t),
+            Err(e) => {
+                let err = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
+                let _ = std::fs::create_dir_all(&dir);
+                let _ = std::fs::write(dir.join("error.json"), json!({"id": job.id, "category": job.category, "error": err}).to_string());
+                (job.id.clone(), "failed", Timings::default())
+            }
+        }
+    };
+    let outcomes = run_queue(&jobs, args.jobs, make, |(_, status, _): &(String, &'static str, Timings)| {
+        if *status == "done" {
+            made.fetch_add(1, Ordering::SeqCst);
+        }
+        let per_min = made.load(Ordering::SeqCst) as f64 / start.elapsed().as_secs_f64().max(1e-9) * 60.0;
+        bar.set_message(format!("{per_min:.1} samples/min"));
+        bar.inc(1);
     });
     bar.finish();
     let manifest = write_manifest(&args.out)?;
-    let outcomes = outcomes.into_inner().expect("outcomes");
     let count = |s: &str| outcomes.iter().filter(|o| o.1 == s).count();
     let done: Vec<&Timings> = outcomes.iter().filter(|o| o.1 == "done").map(|o| &o.2).collect();
     let mean = |f: &dyn Fn(&Timings) -> f64| done.iter().map(|t| f(t)).sum::<f64>() / done.len().max(1) as f64;
+    let per_sample =
+        format!("; per sample: texture {:.1} s, render {:.1} s, Phase I {:.1} s", mean(&|t| t.texture), mean(&|t| t.render), mean(&|t| t.phase1));
     println!(
-        "{} done, {} skipped, {} failed in {:.0} s; per sample: texture {:.1} s, render {:.1} s, Phase I {:.1} s; manifest {}",
+        "{} done, {} skipped, {} failed in {:.0} s{per_sample}; manifest {}",
         count("done"),
         count("skipped"),
         count("failed"),
         start.elapsed().as_secs_f64(),
-        mean(&|t| t.texture),
-        mean(&|t| t.render),
-        mean(&|t| t.phase1),
         manifest.display()
     );
     if count("failed") > 0 {

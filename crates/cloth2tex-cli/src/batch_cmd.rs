@@ -2,12 +2,11 @@
 //! past failures, skipping items already done, sharded across machines.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use cloth2tex_fit::shard::{run_queue, take_shard};
 use cloth2tex_fit::FitConfig;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -143,29 +142,16 @@ fn done_iou(report: &str) -> Option<[f32; 2]> {
 /// Runs `cloth2tex batch`.
 pub fn run(args: BatchArgs) -> Result<()> {
     let all = read_manifest(&args.manifest)?;
-    let items = cloth2tex_fit::shard::take_shard(all, args.shard);
+    let items = take_shard(all, args.shard);
     std::fs::create_dir_all(&args.out).with_context(|| format!("{}: cannot create folder", args.out.display()))?;
     let bar = ProgressBar::new(items.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
         .with_prefix("batch");
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<(usize, Outcome)>> = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..args.jobs.clamp(1, items.len().max(1)) {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::SeqCst);
-                let Some(item) = items.get(k) else { break };
-                let o = process(item, &args.out);
-                bar.set_message(format!("{} {}", o.id, o.status));
-                bar.inc(1);
-                results.lock().expect("results").push((k, o));
-            });
-        }
+    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out), |o: &Outcome| {
+        bar.set_message(format!("{} {}", o.id, o.status));
+        bar.inc(1);
     });
     bar.finish();
-    let mut results = results.into_inner().expect("results");
-    results.sort_by_key(|(k, _)| *k);
-    let outcomes: Vec<Outcome> = results.into_iter().map(|(_, o)| o).collect();
     let summary = args.out.join("summary.json");
     std::fs::write(&summary, serde_json::to_string_pretty(&outcomes)?).with_context(|| format!("{}: cannot write", summary.display()))?;
     print_table(&outcomes);

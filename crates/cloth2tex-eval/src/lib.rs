@@ -23,17 +23,18 @@ pub struct Scores {
     pub psnr_whole: f64,
 }
 
-/// An RGBA texture as RGB on black (texels outside the panels are transparent in both).
-pub fn rgb(texture: &RgbaImage) -> RgbImage {
-    let mut black = RgbaImage::from_pixel(texture.width(), texture.height(), image::Rgba([0, 0, 0, 255]));
-    imageops::overlay(&mut black, texture, 0, 0);
-    DynamicImage::ImageRgba8(black).to_rgb8()
+/// An RGBA image composed over a solid `background` colour, as RGB.
+pub fn compose(image: &RgbaImage, background: [u8; 3]) -> RgbImage {
+    let [r, g, b] = background;
+    let mut ground = RgbaImage::from_pixel(image.width(), image.height(), image::Rgba([r, g, b, 255]));
+    imageops::overlay(&mut ground, image, 0, 0);
+    DynamicImage::ImageRgba8(ground).to_rgb8()
 }
 
 /// Scores `texture` against `truth` (both composed on black outside the
 /// panels), inside `panels` and over the whole image.
 pub fn score(texture: &RgbaImage, truth: &RgbaImage, panels: &GrayImage) -> Scores {
-    let (a, b) = (rgb(&mask_out(texture, panels)), rgb(&mask_out(truth, panels)));
+    let (a, b) = (compose(&mask_out(texture, panels), [0; 3]), compose(&mask_out(truth, panels), [0; 3]));
     Scores {
         ssim: cloth2tex_metrics::ssim_masked(&a, &b, panels),
         psnr: cloth2tex_metrics::psnr_masked(&a, &b, panels),

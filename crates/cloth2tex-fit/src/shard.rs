@@ -1,5 +1,6 @@
-//! Sharding a list of work items across machines: shard `I/N` takes items
-//! I, I+N, I+2N, ... (1-based), so N machines together cover the list once.
+//! Sharing out a list of work items: across machines (shard `I/N` takes
+//! items I, I+N, I+2N, ..., 1-based, so N machines together cover the list
+//! once) and across threads on one machine.
 
 /// Parses `I/N` with 1 <= I <= N (for command-line parsers).
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -20,6 +21,28 @@ pub fn take_shard<T>(items: Vec<T>, shard: Option<(usize, usize)>) -> Vec<T> {
     }
 }
 
+/// `work` on every item with `jobs` threads pulling from one queue;
+/// `done` sees each result as it finishes (for progress bars). Returns the
+/// results in the items' order.
+pub fn run_queue<T: Sync, R: Send>(items: &[T], jobs: usize, work: impl Fn(&T) -> R + Sync, done: impl Fn(&R) + Sync) -> Vec<R> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(Vec::with_capacity(items.len()));
+    std::thread::scope(|s| {
+        for _ in 0..jobs.clamp(1, items.len().max(1)) {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(item) = items.get(k) else { break };
+                let r = work(item);
+                done(&r);
+                results.lock().expect("no worker panicked").push((k, r));
+            });
+        }
+    });
+    let mut results = results.into_inner().expect("no worker panicked");
+    results.sort_by_key(|(k, _)| *k);
+    results.into_iter().map(|(_, r)| r).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -32,5 +55,16 @@ mod tests {
         all.sort();
         assert_eq!(all, (0..10).collect::<Vec<_>>());
         assert_eq!(take_shard(vec![1, 2, 3], Some((2, 2))), vec![2]);
+    }
+
+    #[test]
+    fn the_queue_keeps_the_items_order() {
+        let seen = std::sync::atomic::AtomicUsize::new(0);
+        let items: Vec<u64> = (0..50).collect();
+        let out = run_queue(&items, 3, |&x| x * x, |_| {
+            seen.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        });
+        assert_eq!(out, items.iter().map(|x| x * x).collect::<Vec<_>>());
+        assert_eq!(seen.into_inner(), 50);
     }
 }

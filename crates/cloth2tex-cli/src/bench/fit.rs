@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use cloth2tex_eval::compose;
 use cloth2tex_fit::{alpha_iou, mean_distance, FitConfig, Fitter, View};
 use cloth2tex_metrics::{mask_iou, psnr_masked, ssim_masked};
 use cloth2tex_mesh::{library, BuildOptions, Template};
@@ -99,14 +100,16 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         }
         let (masks, truths, views) = ([&front_mask, &back_mask], [&front_lm, &back_lm], [&front, &back]);
         let err: [Option<f32>; 2] = std::array::from_fn(|i| mean_distance(&fit.landmarks[i], truths[i]));
+        // Renders on white, as the catalog photos are.
+        let renders = fit.renders.each_ref().map(|r| compose(r, [255; 3]));
         let row = PairFigures {
             pair,
             template: spec.name.clone(),
             iou: std::array::from_fn(|i| alpha_iou(&fit.renders[i], masks[i])),
             landmark_error_px: err,
             landmark_error_pct: std::array::from_fn(|i| err[i].map(|e| 100.0 * e / views[i].image.width() as f32)),
-            photo_ssim: std::array::from_fn(|i| ssim_masked(&on_white(&fit.renders[i]), &views[i].image, masks[i])),
-            photo_psnr: std::array::from_fn(|i| psnr_masked(&on_white(&fit.renders[i]), &views[i].image, masks[i])),
+            photo_ssim: std::array::from_fn(|i| ssim_masked(&renders[i], &views[i].image, masks[i])),
+            photo_psnr: std::array::from_fn(|i| psnr_masked(&renders[i], &views[i].image, masks[i])),
             mask_iou: auto.then(|| std::array::from_fn(|i| mask_iou(&views[i].mask, masks[i]))),
             auto_seconds,
             seconds,
@@ -115,11 +118,4 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         rows.push(row);
     }
     Ok(rows)
-}
-
-/// A render composed on white, as the catalog photos are.
-pub fn on_white(render: &image::RgbaImage) -> image::RgbImage {
-    let mut white = image::RgbaImage::from_pixel(render.width(), render.height(), image::Rgba([255, 255, 255, 255]));
-    image::imageops::overlay(&mut white, render, 0, 0);
-    image::DynamicImage::ImageRgba8(white).to_rgb8()
 }

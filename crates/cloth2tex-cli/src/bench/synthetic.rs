@@ -10,7 +10,7 @@ use cloth2tex_fit::{FitConfig, Fitter, View};
 use cloth2tex_metrics::{psnr_masked, ssim_masked};
 use serde::Serialize;
 
-use super::fit::on_white;
+use cloth2tex_eval::compose;
 
 use cloth2tex_synthetic::{pattern_texture, Scene};
 
@@ -59,7 +59,7 @@ pub fn run(names: &[String], seeds: u64, config: &FitConfig, scratch: &Path, mut
             let start = Instant::now();
             let fit = fitter.fit(&scene.template, &front, &back, &mut |_| {})?;
             let seconds = start.elapsed().as_secs_f64();
-            let (a, b) = (on_white(&fit.texture), on_white(&known));
+            let (a, b) = (compose(&fit.texture, [255; 3]), compose(&known, [255; 3]));
             fit.texture.save(dir.join("recovered.png"))?;
             fit.observed.save(dir.join("observed_mask.png"))?;
             let row = SampleFigures {
