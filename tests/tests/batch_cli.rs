@@ -56,6 +56,9 @@ fn csv_manifest_paths_are_relative_to_it() {
     let summary = json(&dir.join("o/summary.json"));
     let err = summary[0]["error"].as_str().unwrap();
     assert!(err.contains(&dir.join("a.jpg").display().to_string()) && err.contains("no such file"), "{err}");
+    std::fs::write(dir.join("empty.csv"), "id,front,back,category\n").unwrap();
+    let empty = dir.join("empty.csv");
+    common::assert_fails_with(&run(&["batch", empty.to_str().unwrap(), "--out", dir.join("o2").to_str().unwrap()]), &["empty.csv", "no items"]);
 }
 
 #[test]

@@ -243,8 +243,11 @@ pub fn run(args: GenDataArgs) -> Result<()> {
     let count = |s: &str| outcomes.iter().filter(|o| o.1 == s).count();
     let done: Vec<&Timings> = outcomes.iter().filter(|o| o.1 == "done").map(|o| &o.2).collect();
     let mean = |f: &dyn Fn(&Timings) -> f64| done.iter().map(|t| f(t)).sum::<f64>() / done.len().max(1) as f64;
-    let per_sample =
-        format!("; per sample: texture {:.1} s, render {:.1} s, Phase I {:.1} s", mean(&|t| t.texture), mean(&|t| t.render), mean(&|t| t.phase1));
+    let per_sample = if done.is_empty() {
+        String::new()
+    } else {
+        format!("; per sample: texture {:.1} s, render {:.1} s, Phase I {:.1} s", mean(&|t| t.texture), mean(&|t| t.render), mean(&|t| t.phase1))
+    };
     println!(
         "{} done, {} skipped, {} failed in {:.0} s{per_sample}; manifest {}",
         count("done"),

@@ -81,6 +81,9 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
             .collect::<Result<_>>()?,
         _ => bail!("{}: a manifest is a .csv or .jsonl file", path.display()),
     };
+    if items.is_empty() {
+        bail!("{}: the manifest has no items (CSV: a header row, then one row per item; JSONL: one object per line)", path.display());
+    }
     let base = path.parent().unwrap_or(Path::new("."));
     let mut seen = std::collections::BTreeSet::new();
     for (n, item) in items.iter_mut().enumerate() {
