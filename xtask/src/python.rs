@@ -12,13 +12,16 @@ pub fn data_gen_dir() -> PathBuf {
 }
 
 /// The venv's Python, after creating the venv and installing the pinned
-/// requirements if they changed since the last install.
+/// requirements if they changed since the last install. A lock file makes
+/// concurrent callers (parallel tests, several xtasks) wait for one setup.
 pub fn venv_python() -> Result<PathBuf> {
     let dir = data_gen_dir();
     let venv = dir.join(".venv");
     let python = venv.join("bin/python");
     let requirements = std::fs::read_to_string(dir.join("requirements.txt")).context("data-gen/requirements.txt")?;
     let stamp = venv.join("installed-requirements.txt");
+    let lock = std::fs::File::create(dir.join(".venv.lock")).context("data-gen/.venv.lock")?;
+    lock.lock().context("locking data-gen/.venv.lock")?;
     if python.is_file() && std::fs::read_to_string(&stamp).is_ok_and(|s| s == requirements) {
         return Ok(python);
     }
