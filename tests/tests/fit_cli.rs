@@ -16,11 +16,12 @@ fn example_fit_writes_every_output() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for f in [
         "garment.obj", "garment.mtl", "texture.png", "garment.glb", "observed_mask.png", "front_render.png", "back_render.png",
-        "overlay.png", "report.json",
+        "overlay.png", "report.json", "texture_coarse.png",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
     let r = report(&dir);
+    assert_eq!(r["inpainting"]["method"], "pix2pixhd", "the shipped model is the default");
     for k in 0..2 {
         let iou = r["iou"][k].as_f64().unwrap();
         // The example is the template itself, posed: the fit must hug it.
@@ -32,9 +33,11 @@ fn example_fit_writes_every_output() {
     let (models, _) = tobj::load_obj(dir.join("garment.obj"), &tobj::GPU_LOAD_OPTIONS).unwrap();
     assert!(!models.is_empty());
     // Running again into the same folder replaces the earlier outputs.
-    let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet"]);
+    let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet", "--inpaint", "none"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
     assert_eq!(report(&dir)["losses"].as_array().unwrap().len(), 2);
+    let (tex, coarse) = (image::open(dir.join("texture.png")).unwrap(), image::open(dir.join("texture_coarse.png")).unwrap());
+    assert_eq!(tex.to_rgba8(), coarse.to_rgba8(), "`--inpaint none` keeps Phase I's texture");
 }
 
 #[test]
@@ -85,6 +88,9 @@ fn bad_fit_input_fails_cleanly() {
     let t = text.to_str().unwrap();
     assert_fails_with(&run(&["fit", "--front", t, "--back", t, "--category", "tshirt", "--out", o]), &["notes.png", "not a readable image"]);
     assert_fails_with(&run(&["fit", "--example", "cape", "--out", o]), &["unknown category `cape`"]);
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--inpaint", "magic"]), &["unknown inpainting method `magic`"]);
+    let model = dir.join("nomodel.safetensors");
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--model", model.to_str().unwrap()]), &["nomodel.safetensors", "cannot read"]);
     assert!(!out_dir.exists(), "a failed run leaves no output folder");
 }
 

@@ -54,6 +54,9 @@ pub struct GenDataArgs {
     /// Silhouette-matching steps of Phase I.
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,
+    /// Optimiser of Phase I's silhouette matching (`adam`, `uniform`).
+    #[arg(long, default_value = "adam")]
+    optimizer: cloth2tex_fit::Optimizer,
     /// Landmark noise (pixels, standard deviation) added to the projected
     /// template landmarks, the size of hand-placement errors.
     #[arg(long, default_value_t = 4.0)]
@@ -155,7 +158,7 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
         write_labelme(&noisy_path, &noisy, &format!("{side}.png"), 512, 512)?;
         views.push(View::load(&dir.join(format!("{side}.png")), None, Some(&noisy_path), &mut quiet)?);
     }
-    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, ..Default::default() };
+    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, optimizer: args.optimizer, ..Default::default() };
     let fit = Fitter::new(config).fit(&scene.template, &views[0], &views[1], &mut |_| {})?;
     fit.texture.save(dir.join("coarse.png"))?;
     fit.observed.save(dir.join("observed_mask.png"))?;
@@ -168,7 +171,7 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
         "template": scene.pose.template, "shape": scene.pose.shape, "blendshapes": scene.pose.blendshapes,
         "texture": texture_meta,
         "renderer": if args.renderer == Renderer::Blender { "blender" } else { "builtin" },
-        "landmark_noise_px": args.landmark_noise, "phase1_iou": fit.report.iou, "observed_fraction": fit.report.observed_fraction,
+        "landmark_noise_px": args.landmark_noise, "phase1_optimizer": args.optimizer, "phase1_steps": args.steps, "phase1_iou": fit.report.iou, "observed_fraction": fit.report.observed_fraction,
         "seconds": {"texture": t.texture, "render": t.render, "phase1": t.phase1},
     });
     std::fs::write(dir.join("meta.json"), serde_json::to_string_pretty(&meta)?)?;

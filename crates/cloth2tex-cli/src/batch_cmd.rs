@@ -12,7 +12,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use crate::fit_cmd::{fit_into, load_template, Show};
+use crate::inpaint_args::InpaintArgs;
 use crate::output::staged;
+use cloth2tex_inpaint::Method;
 
 /// Arguments of `cloth2tex batch`.
 #[derive(Args)]
@@ -32,6 +34,9 @@ pub struct BatchArgs {
     /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
     #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
     shard: Option<(usize, usize)>,
+    /// Phase II: inpainting.
+    #[command(flatten)]
+    inpaint: InpaintArgs,
 }
 
 /// One manifest line.
@@ -106,7 +111,7 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
 }
 
 /// Fits one item into `out/<id>`; an item whose `report.json` exists is skipped.
-fn process(item: &Item, out: &Path) -> Outcome {
+fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
@@ -126,7 +131,7 @@ fn process(item: &Item, out: &Path) -> Outcome {
             item.front_landmarks.clone(),
             item.back_landmarks.clone(),
         ];
-        let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, Show { bars: false, warnings: false }))?;
+        let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, inpaint, Show { bars: false, warnings: false }))?;
         Ok(fit.report.iou)
     })();
     match result {
@@ -150,7 +155,8 @@ pub fn run(args: BatchArgs) -> Result<()> {
     let bar = ProgressBar::new(items.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
         .with_prefix("batch");
-    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out), |o: &Outcome| {
+    let inpaint = args.inpaint.method()?;
+    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out, &inpaint), |o: &Outcome| {
         bar.set_message(format!("{} {}", o.id, o.status));
         bar.inc(1);
     });

@@ -31,8 +31,11 @@ pub struct EvalArgs {
     #[arg(long, value_delimiter = ',', default_value = "tps,phase1")]
     methods: Vec<String>,
     /// Inpainting methods: `none`, `ns`, `pix2pixhd`.
-    #[arg(long, value_delimiter = ',', default_value = "none,ns")]
+    #[arg(long, value_delimiter = ',', default_value = "none,ns,pix2pixhd")]
     inpaint: Vec<String>,
+    /// The Pix2PixHD model.
+    #[arg(long, default_value = crate::inpaint_args::DEFAULT_MODEL)]
+    model: PathBuf,
     /// Also fit the real pairs of this catalog folder (laid out like
     /// `../shared/catalog`) and report their fit figures.
     #[arg(long)]
@@ -91,22 +94,10 @@ fn load(path: &Path) -> Result<image::DynamicImage> {
     image::open(path).with_context(|| format!("{}: cannot read", path.display()))
 }
 
-/// The samples of a gen-data manifest that finished: (folder, meta).
+/// The samples of a gen-data manifest that finished: (folder, manifest entry).
 fn samples(data: &Path) -> Result<Vec<(PathBuf, serde_json::Value)>> {
-    let manifest = data.join("manifest.jsonl");
-    let text = std::fs::read_to_string(&manifest).with_context(|| format!("{}: cannot read (make the set with `cargo xtask gen-data`)", manifest.display()))?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let v: serde_json::Value = serde_json::from_str(line).with_context(|| format!("{}: line {}: not JSON", manifest.display(), i + 1))?;
-        if v["status"] == "done" {
-            let dir = data.join(v["dir"].as_str().with_context(|| format!("{}: line {}: no `dir`", manifest.display(), i + 1))?);
-            out.push((dir, v));
-        }
-    }
-    if out.is_empty() {
-        bail!("{}: no finished samples", manifest.display());
-    }
-    Ok(out)
+    let list = cloth2tex_inpaint::dataset::samples(data).map_err(anyhow::Error::msg)?;
+    Ok(list.into_iter().map(|s| (s.dir, s.entry)).collect())
 }
 
 /// A view of a sample for the TPS baseline: photo, mask from alpha, the landmarks Phase I was given.
@@ -147,19 +138,6 @@ fn tps_view(v: &View) -> TpsView<'_> {
     TpsView { image: &v.image, mask: &v.mask, landmarks: &v.landmarks }
 }
 
-fn inpaint_methods(names: &[String]) -> Result<Vec<Method>> {
-    let mut out = Vec::new();
-    for n in names {
-        match n.as_str() {
-            "none" => out.push(Method::None),
-            "ns" => out.push(Method::Diffusion),
-            "pix2pixhd" => eprintln!("note: pix2pixhd skipped: no trained inpainting model in this build (see the Phase II issue)"),
-            other => bail!("unknown inpainting method `{other}` (none, ns, pix2pixhd)"),
-        }
-    }
-    Ok(out)
-}
-
 /// Side-by-side grid of textures with a white gap.
 fn grid(tiles: &[RgbaImage]) -> RgbaImage {
     let (w, h) = (tiles.iter().map(|t| t.width()).max().unwrap_or(1), tiles.iter().map(|t| t.height()).max().unwrap_or(1));
@@ -173,7 +151,7 @@ fn grid(tiles: &[RgbaImage]) -> RgbaImage {
 /// Runs `cloth2tex eval`.
 pub fn run(args: EvalArgs) -> Result<()> {
     let list = samples(&args.data)?;
-    let methods = inpaint_methods(&args.inpaint)?;
+    let methods = args.inpaint.iter().map(|n| crate::inpaint_args::method(n, &args.model)).collect::<Result<Vec<_>>>()?;
     let bar = ProgressBar::new(list.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg} ({eta})").expect("style").progress_chars("=> "))
         .with_prefix("eval");
@@ -190,7 +168,7 @@ pub fn run(args: EvalArgs) -> Result<()> {
         }
         let mut tiles = vec![shown];
         for (rec, tex, observed, secs) in recover(dir, meta, &args.methods)? {
-            for &m in &methods {
+            for m in &methods {
                 let start = Instant::now();
                 let done = inpaint(&tex, &observed, &panels, m);
                 let seconds = secs + start.elapsed().as_secs_f64();
@@ -198,7 +176,7 @@ pub fn run(args: EvalArgs) -> Result<()> {
                 for cat in [category.clone(), "all".to_string()] {
                     acc.entry((rec.clone(), m.name().to_string(), cat)).or_default().add(&s, seconds);
                 }
-                if m == Method::None || m == *methods.last().expect("a method") {
+                if matches!(m, Method::None) || std::ptr::eq(m, methods.last().expect("a method")) {
                     tiles.push(done);
                 }
             }

@@ -6,14 +6,16 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex_fit::inputs::write_labelme;
-use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, TextureMethod, View};
+use cloth2tex_fit::{Event, Fit, FitConfig, Fitter, Optimizer, TextureMethod, View};
 use cloth2tex_mesh::{io, BuildOptions, Panel, Template};
 use cloth2tex_raster::draw;
 use cloth2tex_synthetic::{pattern_texture, Scene};
 use image::{imageops, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::inpaint_args::{complete, InpaintArgs};
 use crate::output::{save_png, staged};
+use cloth2tex_inpaint::Method;
 
 /// Arguments of `cloth2tex fit`.
 #[derive(Args)]
@@ -70,6 +72,13 @@ pub struct FitArgs {
     /// posed and textured, rendered front and back.
     #[arg(long, value_name = "CATEGORY")]
     example: Option<String>,
+    /// Optimiser of silhouette matching: `adam` (best silhouettes on real
+    /// photos) or `uniform` (least texture distortion).
+    #[arg(long, default_value = "adam")]
+    optimizer: Optimizer,
+    /// Phase II: inpainting.
+    #[command(flatten)]
+    inpaint: InpaintArgs,
     /// No progress bars.
     #[arg(long)]
     quiet: bool,
@@ -90,10 +99,11 @@ pub fn run(args: FitArgs) -> Result<()> {
         TextureArg::Bake => TextureMethod::Bake,
         TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
     };
-    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, ..Default::default() };
+    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, ..Default::default() };
     if !(16..=4096).contains(&args.texture_size) {
         bail!("--texture-size {} is out of range (16 to 4096)", args.texture_size);
     }
+    let inpaint = args.inpaint.method()?;
     staged(&args.out, |dir| {
         let (template, paths) = match &args.example {
             Some(name) => {
@@ -111,7 +121,7 @@ pub fn run(args: FitArgs) -> Result<()> {
             }
         };
         let start = Instant::now();
-        let fit = fit_into(dir, &template, &paths, &config, Show { bars: !args.quiet, warnings: true })?;
+        let fit = fit_into(dir, &template, &paths, &config, &inpaint, Show { bars: !args.quiet, warnings: true })?;
         if !args.quiet {
             let r = &fit.report;
             println!(
@@ -154,7 +164,7 @@ pub struct Show {
 }
 
 /// Loads the inputs, fits `template` and writes every output into `dir`.
-pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &FitConfig, show: Show) -> Result<Fit> {
+pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &FitConfig, inpaint: &Method, show: Show) -> Result<Fit> {
     let [front, back, front_mask, back_mask, front_lm, back_lm] = paths;
     let mut warn = |m: String| {
         if show.warnings {
@@ -164,8 +174,16 @@ pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &Fi
     let need = |p: &Option<PathBuf>, what: &str| p.clone().with_context(|| format!("no {what} photo given"));
     let front = View::load(&need(front, "front")?, front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
     let back = View::load(&need(back, "back")?, back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
-    let fit = fit_with_progress(&Fitter::new(config.clone()), template, &front, &back, show)?;
+    let mut fit = fit_with_progress(&Fitter::new(config.clone()), template, &front, &back, show)?;
+    let coarse = dir.join("texture_coarse.png");
+    fit.texture.save(&coarse).with_context(|| format!("{}: cannot write", coarse.display()))?;
+    let (done, seconds) = complete(&fit.texture, &fit.observed, inpaint);
+    fit.texture = done;
     write_outputs(dir, &fit, &front, &back)?;
+    let report = dir.join("report.json");
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report)?)?;
+    doc["inpainting"] = serde_json::json!({"method": inpaint.name(), "seconds": seconds});
+    std::fs::write(&report, serde_json::to_string_pretty(&doc)?)?;
     Ok(fit)
 }
 

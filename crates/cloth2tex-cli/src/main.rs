@@ -5,6 +5,7 @@ mod batch_cmd;
 mod bench;
 mod eval_cmd;
 mod fit_cmd;
+mod inpaint_args;
 mod output;
 mod pictures;
 mod render_cmd;

@@ -31,15 +31,19 @@ pub fn compose(image: &RgbaImage, background: [u8; 3]) -> RgbImage {
     DynamicImage::ImageRgba8(ground).to_rgb8()
 }
 
+/// Highest PSNR a sample scores (dB): identical images have an infinite
+/// PSNR, which would make any mean over samples infinite.
+pub const PSNR_CAP: f64 = 100.0;
+
 /// Scores `texture` against `truth` (both composed on black outside the
-/// panels), inside `panels` and over the whole image.
+/// panels), inside `panels` and over the whole image; PSNR at most [`PSNR_CAP`].
 pub fn score(texture: &RgbaImage, truth: &RgbaImage, panels: &GrayImage) -> Scores {
     let (a, b) = (compose(&mask_out(texture, panels), [0; 3]), compose(&mask_out(truth, panels), [0; 3]));
     Scores {
         ssim: cloth2tex_metrics::ssim_masked(&a, &b, panels),
-        psnr: cloth2tex_metrics::psnr_masked(&a, &b, panels),
+        psnr: cloth2tex_metrics::psnr_masked(&a, &b, panels).min(PSNR_CAP),
         ssim_whole: cloth2tex_metrics::ssim(&a, &b),
-        psnr_whole: cloth2tex_metrics::psnr(&a, &b),
+        psnr_whole: cloth2tex_metrics::psnr(&a, &b).min(PSNR_CAP),
     }
 }
 

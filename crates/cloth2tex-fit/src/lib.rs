@@ -78,6 +78,37 @@ pub struct FitConfig {
     pub weights: Weights,
     /// How the texture is recovered.
     pub texture: TextureMethod,
+    /// The optimiser of silhouette matching.
+    pub optimizer: Optimizer,
+}
+
+/// The optimiser of silhouette matching; the two trade silhouette fit on
+/// real photos against texture fidelity (README, Benchmarks).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Optimizer {
+    /// Adam, one step scale per parameter (learning rate 0.002): the best
+    /// silhouettes on real photos, whose garments need large deformations.
+    #[default]
+    Adam,
+    /// Adam with one step scale per group (rotations, translations), the
+    /// group's largest (learning rate 0.005): nodes with tiny gradients
+    /// take tiny steps, so the surface does not wobble inside the
+    /// silhouette and textures come out undistorted; slower to reach far
+    /// mask pixels.
+    Uniform,
+}
+
+impl std::str::FromStr for Optimizer {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "adam" => Ok(Optimizer::Adam),
+            "uniform" => Ok(Optimizer::Uniform),
+            other => Err(format!("unknown optimiser `{other}` (adam, uniform)")),
+        }
+    }
 }
 
 /// Texture recovery method.
@@ -100,6 +131,7 @@ impl Default for FitConfig {
             texture_size: 512,
             weights: Weights::default(),
             texture: TextureMethod::Bake,
+            optimizer: Optimizer::Adam,
         }
     }
 }
@@ -265,7 +297,7 @@ impl Fitter {
         let faces = faces_tensor(&template.mesh.faces, &device);
         let (lo, hi) = template.mesh.bounds();
         let extent = lo.abs().max(hi.abs()).max_element();
-        let fitted = silhouette::fit(&deformer, &faces, extent, &targets, &cfg.weights, cfg.steps, cfg.sigma, &device, &mut |s, l| {
+        let fitted = silhouette::fit(&deformer, &faces, extent, &targets, &cfg.weights, (cfg.steps, cfg.optimizer), cfg.sigma, &device, &mut |s, l| {
             events(Event::Step(s, l))
         });
         if fitted.losses.iter().any(|l| !l.is_finite()) || fitted.positions.iter().any(|p| !p.is_finite()) {

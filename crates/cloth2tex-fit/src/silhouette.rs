@@ -9,7 +9,7 @@ use image::GrayImage;
 
 use crate::adam::Adam;
 use crate::deform::{index_tensor, matrix, Deformer};
-use crate::Weights;
+use crate::{Optimizer, Weights};
 
 /// What one view contributes to the loss.
 pub struct ViewTarget {
@@ -45,8 +45,15 @@ fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
     -(inter / (union + 1e-6)) + 1.0
 }
 
-/// First learning rate (radians for rotations; times the garment's extent for translations).
-const LR: f32 = 0.002;
+/// First learning rate (radians for rotations; times the garment's extent
+/// for translations) of each optimiser (for `Uniform`, that of the node
+/// with the largest gradient).
+fn first_lr(optimizer: Optimizer) -> f32 {
+    match optimizer {
+        Optimizer::Adam => 0.002,
+        Optimizer::Uniform => 0.005,
+    }
+}
 
 /// Final learning rate as a fraction of the first.
 const LR_END: f32 = 0.1;
@@ -73,15 +80,24 @@ pub fn fit(
     extent: f32,
     views: &[ViewTarget],
     weights: &Weights,
-    steps: usize,
+    (steps, optimizer): (usize, Optimizer),
     sigma: (f32, f32),
     device: &Device,
     progress: &mut dyn FnMut(usize, f32),
 ) -> Fitted {
     let n = deformer.node_count;
     let mut params = vec![0f32; n * 6];
-    let mut adam = Adam::new(n * 6);
-    let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { LR } else { LR * extent }).collect();
+    // Uniform: one step scale per group (rotations, translations). Plain
+    // Adam gives interior nodes, whose gradients are tiny, full-size steps
+    // that make the surface wobble inside the silhouette and smear the
+    // texture (synthetic pairs: SSIM 0.75 -> 0.85), but it reaches far mask
+    // pixels faster (catalog IoU 0.977 vs 0.95).
+    let mut adam = match optimizer {
+        Optimizer::Adam => Adam::new(n * 6),
+        Optimizer::Uniform => Adam::uniform(n * 6, vec![0..n * 3, n * 3..n * 6]),
+    };
+    let lr0 = first_lr(optimizer);
+    let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { lr0 } else { lr0 * extent }).collect();
     let masks: Vec<Tensor<2>> = views
         .iter()
         .map(|v| {

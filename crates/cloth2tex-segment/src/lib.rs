@@ -5,7 +5,7 @@
 //! text and tags beside the garment are dropped, holes are filled.
 
 mod background;
-mod morphology;
+pub mod morphology;
 mod regions;
 
 use image::{GrayImage, Luma, RgbImage};

@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 /// Builds binary `bin` of `package` (same profile and target folder as the
 /// tests, so the dependencies compiled for the tests are reused) and
 /// returns its path.
-fn build(package: &str, bin: &str) -> PathBuf {
+pub fn build(package: &str, bin: &str) -> PathBuf {
     let exe = std::env::current_exe().expect("test binary path");
     let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());

@@ -1,6 +1,7 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
 pub mod fit;
+mod inpaint;
 mod raster;
 mod synthetic;
 
@@ -41,6 +42,27 @@ pub enum BenchCommand {
         /// Silhouette-matching steps.
         #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
         steps: usize,
+        /// Optimiser of silhouette matching (`adam`, `uniform`).
+        #[arg(long, default_value = "adam")]
+        optimizer: cloth2tex_fit::Optimizer,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time each inpainting method on one texture with holes.
+    Inpaint {
+        /// Methods, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "ns,pix2pixhd")]
+        methods: Vec<String>,
+        /// The Pix2PixHD model.
+        #[arg(long, default_value = crate::inpaint_args::DEFAULT_MODEL)]
+        model: std::path::PathBuf,
+        /// Side of the texture (pixels).
+        #[arg(long, default_value_t = 512)]
+        size: u32,
+        /// Repetitions; the median is reported.
+        #[arg(long, default_value_t = 3)]
+        runs: usize,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -65,6 +87,9 @@ pub struct CatalogArgs {
     /// Silhouette-matching steps.
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
     steps: usize,
+    /// Optimiser of silhouette matching (`adam`, `uniform`).
+    #[arg(long, default_value = "adam")]
+    optimizer: cloth2tex_fit::Optimizer,
     /// Working resolution of silhouette matching (pixels).
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().work_size)]
     work_size: u32,
@@ -111,14 +136,14 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
         }
         BenchCommand::Fit(args) => catalog(args, false),
         BenchCommand::Auto(args) => catalog(args, true),
-        BenchCommand::Synthetic { templates, seeds, keep, steps, json } => {
+        BenchCommand::Synthetic { templates, seeds, keep, steps, optimizer, json } => {
             let names: Vec<String> = if templates == "all" {
                 library::names().iter().map(|n| n.to_string()).collect()
             } else {
                 templates.split(',').map(|s| s.trim().to_string()).collect()
             };
             let scratch = keep.clone().unwrap_or_else(|| std::env::temp_dir().join(format!("cloth2tex-bench-synthetic-{}", std::process::id())));
-            let config = cloth2tex_fit::FitConfig { steps, ..Default::default() };
+            let config = cloth2tex_fit::FitConfig { steps, optimizer, ..Default::default() };
             let rows = synthetic::run(&names, seeds, &config, &scratch, |r| {
                 if !json {
                     println!(
@@ -149,6 +174,18 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
+        BenchCommand::Inpaint { methods, model, size, runs, json } => {
+            let rows = inpaint::run(&methods, &model, size, runs)?;
+            if json {
+                let map: serde_json::Map<String, serde_json::Value> = rows.iter().map(|(k, v)| (format!("{k}_{size}_ms"), (*v).into())).collect();
+                println!("{}", serde_json::Value::Object(map));
+            } else {
+                for (k, v) in &rows {
+                    println!("{k:<10} {v:8.1} ms per {size}x{size} texture (median of {runs}; target 1000 ms)");
+                }
+            }
+            Ok(())
+        }
         BenchCommand::Raster { runs, json } => {
             let figures = raster::run(runs)?;
             if json {
@@ -170,7 +207,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
 fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
     let json = args.json;
     let opt = |e: Option<f32>, digits: usize| e.map_or("-".to_string(), |v| format!("{v:.digits$}"));
-    let config = cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, ..Default::default() };
+    let config = cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, optimizer: args.optimizer, ..Default::default() };
     let rows = fit::run(&args.catalog, &config, auto, args.out.as_deref(), |r| {
         if json {
             return;

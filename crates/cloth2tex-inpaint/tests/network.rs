@@ -1,0 +1,108 @@
+//! The Pix2PixHD pieces: shapes, the untrained generator's identity start,
+//! SafeTensors round trip, and that a few L1 steps fit one sample.
+
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::prelude::*;
+use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
+use cloth2tex_inpaint::network::features::NetworkInput;
+use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, INPUT_CHANNELS};
+use cloth2tex_inpaint::Pix2PixHd;
+use image::{GrayImage, Luma, Rgba, RgbaImage};
+
+const SMALL: GeneratorConfig = GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1 };
+
+/// A 24 x 20 texture with stripes, a panel with a margin and a hole in it.
+fn sample() -> (RgbaImage, GrayImage, GrayImage) {
+    let (w, h) = (24, 20);
+    let panels = GrayImage::from_fn(w, h, |x, y| Luma([if (2..22).contains(&x) && (2..18).contains(&y) { 255 } else { 0 }]));
+    let observed = GrayImage::from_fn(w, h, |x, y| Luma([if panels.get_pixel(x, y)[0] > 0 && !((8..12).contains(&x) && (8..12).contains(&y)) { 255 } else { 0 }]));
+    let texture = RgbaImage::from_fn(w, h, |x, y| {
+        let on = observed.get_pixel(x, y)[0] > 0;
+        let v = if (x / 3) % 2 == 0 { 220 } else { 40 };
+        if on { Rgba([v, 100, 255 - v, 255]) } else { Rgba([0, 0, 0, if panels.get_pixel(x, y)[0] > 0 { 255 } else { 0 }]) }
+    });
+    (texture, observed, panels)
+}
+
+#[test]
+fn untrained_generator_returns_its_prefilled_input() {
+    let device = Device::flex();
+    let (t, o, p) = sample();
+    let model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, device);
+    let out = model.predict(&t, &o, &p);
+    let input = NetworkInput::new(&t, &o, &p, model.multiple());
+    assert_eq!(input.size, (20, 24), "already multiples of 4");
+    for (x, y, q) in out.enumerate_pixels() {
+        if p.get_pixel(x, y)[0] > 0 {
+            let e = input.prefilled.get_pixel(x, y);
+            assert!((0..3).all(|c| (q[c] as i32 - e[c] as i32).abs() <= 1), "({x}, {y}): {q:?} vs {e:?}");
+        }
+    }
+}
+
+#[test]
+fn sides_are_padded_to_the_stride_and_cropped_back() {
+    let device = Device::flex();
+    let (t, o, p) = sample();
+    let cfg = GeneratorConfig { downsamplings: 3, ..SMALL };
+    let model = Pix2PixHd::new(Generator::new(&cfg, &device), cfg, 1, device);
+    assert_eq!(NetworkInput::new(&t, &o, &p, 8).size, (24, 24));
+    assert_eq!(model.complete(&t, &o, &p).dimensions(), (24, 20));
+}
+
+#[test]
+fn discriminator_gives_features_per_layer_and_scale() {
+    let device = Device::flex();
+    let d = Discriminator::new(&DiscriminatorConfig { input: INPUT_CHANNELS + 3, channels: 4, layers: 3, scales: 2 }, &device);
+    let out = d.forward(Tensor::zeros([1, INPUT_CHANNELS + 3, 64, 64], &device));
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0].len(), 5, "stem, 3 layers, score map");
+    assert_eq!(out[0].last().unwrap().dims()[1], 1, "one score channel");
+    assert!(out[1][0].dims()[2] < out[0][0].dims()[2], "the second scale sees a half-size input");
+}
+
+/// A generator after a few L1 steps towards the truth (so its head is not zero).
+fn trained(steps: usize) -> (Pix2PixHd, Vec<f32>) {
+    let device = Device::flex().autodiff();
+    device.seed(7);
+    let (t, o, p) = sample();
+    let mut g = Generator::new(&SMALL, &device);
+    let input = NetworkInput::new(&t, &o, &p, 4).tensor(&device);
+    let truth = Tensor::<4>::ones([1, 3, 20, 24], &device) * 0.5;
+    let mut opt = AdamConfig::new().init();
+    let mut losses = Vec::new();
+    for _ in 0..steps {
+        let loss = (g.forward(input.clone()) - truth.clone()).abs().mean();
+        losses.push(loss.clone().into_scalar::<f32>());
+        let grads = GradientsParams::from_grads(loss.backward(), &g);
+        g = opt.step(1e-2, g, grads);
+    }
+    (Pix2PixHd::new(g.valid(), SMALL, 2, Device::flex()), losses)
+}
+
+#[test]
+fn a_few_l1_steps_fit_one_sample() {
+    let (_, losses) = trained(30);
+    // Measured: 0.635 -> 0.405. Only the zero-initialised head gets a
+    // gradient at first, so the early steps are slow; a broken backward
+    // would leave the loss where it started.
+    assert!(losses[29] < 0.8 * losses[0], "L1 {} -> {}", losses[0], losses[29]);
+}
+
+#[test]
+fn model_round_trips_through_safetensors() {
+    let (model, _) = trained(3);
+    let dir = std::env::temp_dir().join(format!("cloth2tex-inpaint-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("m.safetensors");
+    model.save(&path).unwrap();
+    let back = Pix2PixHd::load(&path).unwrap();
+    assert_eq!((back.config, back.band), (SMALL, 2));
+    let (t, o, p) = sample();
+    assert_eq!(model.predict(&t, &o, &p), back.predict(&t, &o, &p));
+    assert_ne!(model.predict(&t, &o, &p), NetworkInput::new(&t, &o, &p, 4).prefilled, "trained output differs from the input");
+    std::fs::write(&path, b"not a model").unwrap();
+    let err = Pix2PixHd::load(&path).err().expect("a bad file fails").to_string();
+    assert!(err.contains("m.safetensors") && err.contains("not a SafeTensors file"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,67 @@
+//! Training pairs in memory: the generator's input (built once per sample)
+//! and the ground truth, as tensors, with a seeded horizontal flip.
+
+use std::path::Path;
+
+use anyhow::{anyhow, Result};
+use burn::prelude::*;
+use cloth2tex_inpaint::dataset::{samples, Sample};
+use cloth2tex_inpaint::network::features::{from_image, NetworkInput};
+use cloth2tex_inpaint::network::generator::INPUT_CHANNELS;
+use image::{GrayImage, RgbaImage};
+
+/// One sample, ready for the network.
+pub struct Pair {
+    /// Input `[6, H, W]` values.
+    pub input: Vec<f32>,
+    /// Ground truth `[3, H, W]` in [-1, 1].
+    pub truth: Vec<f32>,
+    /// Panel mask `[1, H, W]` (1 inside).
+    pub panels: Vec<f32>,
+    /// Padded size (H, W).
+    pub size: (usize, usize),
+    /// The images, for validation scoring and sample grids.
+    pub images: Sample,
+}
+
+impl Pair {
+    /// Tensors `(input [1,6,H,W], truth [1,3,H,W], panels [1,1,H,W])`, mirrored left-right if `flip`.
+    pub fn tensors(&self, flip: bool, device: &Device) -> (Tensor<4>, Tensor<4>, Tensor<4>) {
+        let (h, w) = self.size;
+        let t = |v: &Vec<f32>, c: usize| {
+            let t = Tensor::<4>::from_data(TensorData::new(v.clone(), [1, c, h, w]), device);
+            if flip { t.flip([3]) } else { t }
+        };
+        (t(&self.input, INPUT_CHANNELS), t(&self.truth, 3), t(&self.panels, 1))
+    }
+}
+
+fn panel_values(panels: &GrayImage, size: (usize, usize)) -> Vec<f32> {
+    let mut v = vec![0f32; size.0 * size.1];
+    for (x, y, p) in panels.enumerate_pixels() {
+        v[y as usize * size.1 + x as usize] = if p[0] > 127 { 1.0 } else { 0.0 };
+    }
+    v
+}
+
+/// Loads every finished sample of the set in `dir`, calling `each` after each.
+pub fn load(dir: &Path, multiple: usize, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
+    let list = samples(dir).map_err(|e| anyhow!(e))?;
+    let mut out = Vec::with_capacity(list.len());
+    for s in list {
+        let images = Sample::load(&s.dir).map_err(|e| anyhow!(e))?;
+        let input = NetworkInput::new(&images.coarse, &images.observed, &images.panels, multiple);
+        let truth = from_image(&images.fine, input.size);
+        let panels = panel_values(&images.panels, input.size);
+        out.push(Pair { input: input.values, truth, panels, size: input.size, images });
+        each();
+    }
+    Ok(out)
+}
+
+/// `fine` made opaque, for grids.
+pub fn opaque(img: &RgbaImage) -> RgbaImage {
+    let mut o = img.clone();
+    o.pixels_mut().for_each(|p| p[3] = 255);
+    o
+}

@@ -1,0 +1,259 @@
+//! `cargo run -p train -- --data DIR --out RUN_DIR`: trains the Pix2PixHD
+//! inpainting generator of cloth2tex on a `cargo xtask gen-data` set with
+//! its own GAN loop (two Adam optimisers, LSGAN + feature matching + L1 in
+//! the UV panels), scoring a held-out validation split by SSIM/PSNR every
+//! epoch. Writes `RUN_DIR/model.safetensors` (the best epoch's generator),
+//! `log.csv`, `samples/epoch_NNN.png` (coarse | output | truth) and
+//! `checkpoint/` for `--resume`.
+
+mod checkpoint;
+mod data;
+mod losses;
+mod validate;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::prelude::*;
+use clap::Parser;
+use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
+use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, INPUT_CHANNELS};
+use cloth2tex_inpaint::Pix2PixHd;
+use cloth2tex_mesh::spec::SplitMix64;
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Command-line arguments.
+#[derive(Parser)]
+#[command(about = "Train cloth2tex's Pix2PixHD inpainting network")]
+struct Args {
+    /// Training set from `cargo xtask gen-data` (its `manifest.jsonl`).
+    #[arg(long)]
+    data: PathBuf,
+    /// Validation set (e.g. `gen-data --split val`); without it a tenth of `--data` is held out.
+    #[arg(long)]
+    val: Option<PathBuf>,
+    /// Run folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Epochs in all.
+    #[arg(long, default_value_t = 10)]
+    epochs: usize,
+    /// Last epochs over which the learning rate decays linearly to zero.
+    #[arg(long, default_value_t = 5)]
+    decay_epochs: usize,
+    /// Learning rate of both Adam optimisers.
+    #[arg(long, default_value_t = 2e-4)]
+    lr: f64,
+    /// Weight of the L1 term inside the UV panels (0: pure Pix2PixHD).
+    #[arg(long, default_value_t = 10.0)]
+    l1: f32,
+    /// Weight of the feature-matching term.
+    #[arg(long, default_value_t = 10.0)]
+    feature_matching: f32,
+    /// Generator: channels of the first layer.
+    #[arg(long, default_value_t = GeneratorConfig::default().channels)]
+    channels: usize,
+    /// Generator: downsamplings.
+    #[arg(long, default_value_t = GeneratorConfig::default().downsamplings)]
+    downsamplings: usize,
+    /// Generator: residual blocks.
+    #[arg(long, default_value_t = GeneratorConfig::default().blocks)]
+    blocks: usize,
+    /// Discriminator: channels of the first layer.
+    #[arg(long, default_value_t = 16)]
+    d_channels: usize,
+    /// Seed of the initialisation, the hold-out split, the order and the flips.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Use only the first N training samples (quick runs).
+    #[arg(long)]
+    limit: Option<usize>,
+    /// Continue the run in `--out` from its last checkpoint.
+    #[arg(long)]
+    resume: bool,
+    /// Do not train: load this model, pick its residual-mask band on the
+    /// validation set and save it as `--out`/model.safetensors (for a
+    /// validation set made by a newer Phase I than the training set).
+    #[arg(long)]
+    select_band: Option<PathBuf>,
+    /// Validation samples shown in each epoch's grid.
+    #[arg(long, default_value_t = 3)]
+    grid: usize,
+}
+
+/// The device training runs on: Flex, or wgpu with `--features wgpu`.
+fn device() -> Device {
+    #[cfg(feature = "wgpu")]
+    let d = Device::wgpu(burn::tensor::DeviceKind::DiscreteGpu);
+    #[cfg(not(feature = "wgpu"))]
+    let d = Device::flex();
+    d.autodiff()
+}
+
+/// Shuffled indices `0..n` for `seed` (Fisher-Yates).
+fn shuffled(n: usize, seed: u64) -> Vec<usize> {
+    let mut rng = SplitMix64(seed);
+    let mut v: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        v.swap(i, rng.next_u64() as usize % (i + 1));
+    }
+    v
+}
+
+fn bar(len: usize, prefix: &str) -> ProgressBar {
+    ProgressBar::new(len as u64)
+        .with_style(ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
+        .with_prefix(prefix.to_string())
+}
+
+fn main() -> std::process::ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            eprintln!("error: {}", chain.join(": "));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> Result<()> {
+    let gconf = GeneratorConfig { channels: args.channels, downsamplings: args.downsamplings, blocks: args.blocks };
+    let dconf = DiscriminatorConfig { input: INPUT_CHANNELS + 3, channels: args.d_channels, layers: 3, scales: 2 };
+    if args.epochs == 0 || args.decay_epochs > args.epochs {
+        bail!("--epochs must be at least 1 and at least --decay-epochs");
+    }
+    let multiple = 1 << gconf.downsamplings;
+
+    let loading = bar(0, "loading");
+    let mut tick = || loading.inc(1);
+    let mut train = data::load(&args.data, multiple, &mut tick).with_context(|| format!("training set {}", args.data.display()))?;
+    let val = match &args.val {
+        Some(v) => data::load(v, multiple, &mut tick).with_context(|| format!("validation set {}", v.display()))?,
+        None => {
+            if train.len() < 2 {
+                bail!("{}: at least 2 samples are needed to hold one out for validation (or give --val)", args.data.display());
+            }
+            let order = shuffled(train.len(), args.seed ^ 0x5EED);
+            let held: Vec<usize> = order[..train.len().div_ceil(10)].to_vec();
+            let mut kept = Vec::new();
+            let mut out = Vec::new();
+            for (i, p) in train.into_iter().enumerate() {
+                if held.contains(&i) { out.push(p) } else { kept.push(p) }
+            }
+            train = kept;
+            out
+        }
+    };
+    if let Some(n) = args.limit {
+        train.truncate(n);
+    }
+    loading.finish_and_clear();
+    println!("{} training and {} validation samples", train.len(), val.len());
+
+    std::fs::create_dir_all(args.out.join("samples")).with_context(|| format!("{}: cannot create", args.out.display()))?;
+    if let Some(path) = &args.select_band {
+        let mut model = Pix2PixHd::load(path)?;
+        let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join("samples/select_band.png"))?;
+        model.band = band;
+        model.save(&args.out.join("model.safetensors"))?;
+        let ns = validate::baseline(&val);
+        println!("band {band}: val SSIM {:.4} PSNR {:.2} dB (ns {:.4} / {:.2})", scores.ssim, scores.psnr, ns.ssim, ns.psnr);
+        return Ok(());
+    }
+    let device = device();
+    device.seed(args.seed);
+    let mut generator = Generator::new(&gconf, &device);
+    let mut discriminator = Discriminator::new(&dconf, &device);
+    let adam = AdamConfig::new().with_beta_1(0.5).with_epsilon(1e-8);
+    let (mut opt_g, mut opt_d) = (adam.init(), adam.init());
+    let mut state = checkpoint::State::default();
+    if args.resume {
+        let (s, [rg, rd]) = checkpoint::load(&args.out, &mut generator, &mut discriminator)?;
+        (opt_g, opt_d) = (opt_g.load_record(rg), opt_d.load_record(rd));
+        println!("resuming after epoch {}", s.epochs_done);
+        state = s;
+    }
+    let baseline = validate::baseline(&val);
+    let mut log = validate::Log::open(&args.out.join("log.csv"), args.resume)?;
+
+    for epoch in state.epochs_done..args.epochs {
+        let remaining = (args.epochs - epoch) as f64;
+        let lr = args.lr * (remaining / args.decay_epochs.max(1) as f64).min(1.0);
+        let order = shuffled(train.len(), args.seed.wrapping_add(epoch as u64 + 1));
+        let mut rng = SplitMix64(args.seed ^ (epoch as u64).wrapping_mul(0xD1B5));
+        let progress = bar(order.len(), &format!("epoch {}", epoch + 1));
+        let start = Instant::now();
+        let mut sums = [0f64; 4];
+        for &i in &order {
+            let (x, y, m) = train[i].tensors(rng.next_u64() & 1 == 1, &device);
+            let fake = generator.forward(x.clone());
+
+            // Discriminator: real -> 1, generated -> 0.
+            let real_out = discriminator.forward(Tensor::cat(vec![x.clone(), y.clone()], 1));
+            let real_features: Vec<Vec<Tensor<4>>> = real_out.iter().map(|s| s.iter().map(|t| t.clone().detach()).collect()).collect();
+            let fake_out = discriminator.forward(Tensor::cat(vec![x.clone(), fake.clone().detach()], 1));
+            let loss_d = (losses::lsgan(&real_out, 1.0) + losses::lsgan(&fake_out, 0.0)) * 0.5;
+            let grads = GradientsParams::from_grads(loss_d.backward(), &discriminator);
+            discriminator = opt_d.step(lr, discriminator, grads);
+
+            // Generator: fool the updated discriminator, match its features, L1 in the panels.
+            let fake_out = discriminator.forward(Tensor::cat(vec![x, fake.clone()], 1));
+            let gan = losses::lsgan(&fake_out, 1.0);
+            let fm = losses::feature_matching(&fake_out, &real_features);
+            let l1 = losses::masked_l1(fake, y, m);
+            let loss_g = gan.clone() + fm.clone() * args.feature_matching + l1.clone() * args.l1;
+            let grads = GradientsParams::from_grads(loss_g.backward(), &generator);
+            generator = opt_g.step(lr, generator, grads);
+
+            for (s, t) in sums.iter_mut().zip([loss_d, gan, fm, l1]) {
+                *s += t.into_scalar::<f32>() as f64;
+            }
+            progress.inc(1);
+            progress.set_message(format!("{:.2} samples/s", progress.position() as f64 / start.elapsed().as_secs_f64()));
+        }
+        progress.finish();
+        let seconds = start.elapsed().as_secs_f64();
+        let n = order.len().max(1) as f64;
+
+        let mut model = Pix2PixHd::new(generator.valid(), gconf, 0, Device::flex());
+        let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join(format!("samples/epoch_{:03}.png", epoch + 1)))?;
+        model.band = band;
+        let best = scores.ssim > state.best_ssim;
+        if best {
+            state.best_ssim = scores.ssim;
+            model.save(&args.out.join("model.safetensors"))?;
+        }
+        log.row(&validate::Row {
+            epoch: epoch + 1,
+            lr,
+            loss_d: sums[0] / n,
+            loss_gan: sums[1] / n,
+            loss_fm: sums[2] / n,
+            loss_l1: sums[3] / n,
+            val_ssim: scores.ssim,
+            val_psnr: scores.psnr,
+            band,
+            ns_ssim: baseline.ssim,
+            ns_psnr: baseline.psnr,
+            seconds,
+            samples_per_second: n / seconds,
+        })?;
+        println!(
+            "epoch {}: val SSIM {:.4} PSNR {:.2} dB with band {band} (ns {:.4} / {:.2}){}, {:.2} samples/s",
+            epoch + 1,
+            scores.ssim,
+            scores.psnr,
+            baseline.ssim,
+            baseline.psnr,
+            if best { ", best so far" } else { "" },
+            n / seconds
+        );
+        state.epochs_done = epoch + 1;
+        checkpoint::save(&args.out, &state, &generator, &discriminator, [&opt_g, &opt_d])?;
+    }
+    println!("model: {} (best validation SSIM {:.4})", args.out.join("model.safetensors").display(), state.best_ssim);
+    Ok(())
+}

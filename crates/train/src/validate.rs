@@ -1,0 +1,116 @@
+//! Validation every epoch: SSIM/PSNR inside the UV panels of the completed
+//! textures against the ground truth (and of the diffusion baseline, once),
+//! a grid of examples, and the CSV log.
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use cloth2tex_inpaint::blend::{blend, residual_mask, BANDS};
+use cloth2tex_inpaint::{inpaint, Method, Pix2PixHd};
+use image::{imageops, Rgba, RgbaImage};
+use serde::Serialize;
+
+use crate::data::{opaque, Pair};
+
+/// Mean scores over a set.
+#[derive(Clone, Copy, Default)]
+pub struct Scores {
+    /// SSIM inside the panels.
+    pub ssim: f64,
+    /// PSNR inside the panels (dB).
+    pub psnr: f64,
+}
+
+/// Running mean of scores.
+fn add(s: &mut Scores, sc: &cloth2tex_eval::Scores, n: usize) {
+    s.ssim += sc.ssim / n as f64;
+    s.psnr += sc.psnr / n as f64;
+}
+
+/// Scores of the UV-constrained diffusion (`ns`) on the validation set.
+pub fn baseline(val: &[Pair]) -> Scores {
+    let mut s = Scores::default();
+    for p in val {
+        let i = &p.images;
+        add(&mut s, &cloth2tex_eval::score(&inpaint(&i.coarse, &i.observed, &i.panels, &Method::Diffusion), &i.fine, &i.panels), val.len());
+    }
+    s
+}
+
+/// Scores `model` on `val` for every residual-mask band of [`BANDS`];
+/// returns the best band and its scores, and writes a grid (coarse |
+/// completed | truth) of the first `rows` samples to `grid`.
+pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Result<(u32, Scores)> {
+    let mut per_band = [Scores::default(); BANDS.len()];
+    let mut shown: Vec<(RgbaImage, Vec<RgbaImage>, RgbaImage)> = Vec::new();
+    for p in val {
+        let i = &p.images;
+        let out = model.predict(&i.coarse, &i.observed, &i.panels);
+        let done: Vec<RgbaImage> = BANDS.iter().map(|&b| blend(&i.coarse, &out, &residual_mask(&i.observed, &i.panels, b), &i.panels)).collect();
+        for (s, d) in per_band.iter_mut().zip(&done) {
+            add(s, &cloth2tex_eval::score(d, &i.fine, &i.panels), val.len());
+        }
+        if shown.len() < rows {
+            shown.push((opaque(&i.coarse), done.iter().map(opaque).collect(), opaque(&i.fine)));
+        }
+    }
+    let best = (0..BANDS.len()).max_by(|&a, &b| per_band[a].ssim.total_cmp(&per_band[b].ssim)).expect("bands");
+    let shown: Vec<[RgbaImage; 3]> = shown.into_iter().map(|(c, d, f)| [c, d[best].clone(), f]).collect();
+    if let Some(first) = shown.first() {
+        let (w, h) = first[0].dimensions();
+        let mut out = RgbaImage::from_pixel(3 * w + 16, shown.len() as u32 * (h + 8), Rgba([255, 255, 255, 255]));
+        for (r, row) in shown.iter().enumerate() {
+            for (c, img) in row.iter().enumerate() {
+                imageops::overlay(&mut out, img, (c as u32 * (w + 8)) as i64, (r as u32 * (h + 8)) as i64);
+            }
+        }
+        out.save(grid).with_context(|| format!("{}: cannot write", grid.display()))?;
+    }
+    Ok((BANDS[best], per_band[best]))
+}
+
+/// One line of `log.csv`.
+#[derive(Serialize)]
+pub struct Row {
+    pub epoch: usize,
+    pub lr: f64,
+    pub loss_d: f64,
+    pub loss_gan: f64,
+    pub loss_fm: f64,
+    pub loss_l1: f64,
+    pub val_ssim: f64,
+    pub val_psnr: f64,
+    pub band: u32,
+    pub ns_ssim: f64,
+    pub ns_psnr: f64,
+    pub seconds: f64,
+    pub samples_per_second: f64,
+}
+
+/// The CSV training log.
+pub struct Log {
+    file: std::fs::File,
+}
+
+const HEADER: &str = "epoch,lr,loss_d,loss_gan,loss_fm,loss_l1,val_ssim,val_psnr,band,ns_ssim,ns_psnr,seconds,samples_per_second";
+
+impl Log {
+    /// Opens `path`, appending when resuming.
+    pub fn open(path: &Path, append: bool) -> Result<Self> {
+        let fresh = !append || !path.is_file();
+        let mut file = std::fs::OpenOptions::new().create(true).append(!fresh).write(true).truncate(fresh).open(path).with_context(|| format!("{}: cannot write", path.display()))?;
+        if fresh {
+            writeln!(file, "{HEADER}")?;
+        }
+        Ok(Log { file })
+    }
+
+    /// Appends a row.
+    pub fn row(&mut self, r: &Row) -> Result<()> {
+        let v = serde_json::to_value(r)?;
+        let line: Vec<String> = HEADER.split(',').map(|k| v[k].to_string()).collect();
+        writeln!(self.file, "{}", line.join(","))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,95 @@
+//! `cargo run -p train`: a tiny run on a hand-made set (log, model,
+//! sample grids, resume, determinism), and bad input.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+use std::sync::OnceLock;
+
+use common::{assert_fails_with, tmp};
+use image::{GrayImage, Luma, Rgba, RgbaImage};
+
+fn train_binary() -> &'static Path {
+    static BIN: OnceLock<std::path::PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| common::build("train", "train"))
+}
+
+/// A set of `n` 32x32 samples laid out as `cargo xtask gen-data` writes them:
+/// stripes with a square hole that Phase I "missed".
+fn write_set(root: &Path, n: usize) {
+    let mut manifest = String::new();
+    for k in 0..n {
+        let id = format!("stripes-train-{k:05}");
+        let dir = root.join("stripes").join(&id);
+        std::fs::create_dir_all(&dir).unwrap();
+        let panels = GrayImage::from_fn(32, 32, |x, y| Luma([if (2..30).contains(&x) && (2..30).contains(&y) { 255 } else { 0 }]));
+        let hole = |x: u32, y: u32| (10 + k as u32..16 + k as u32).contains(&x) && (12..18).contains(&y);
+        let observed = GrayImage::from_fn(32, 32, |x, y| Luma([if panels.get_pixel(x, y)[0] > 0 && !hole(x, y) { 255 } else { 0 }]));
+        let fine = RgbaImage::from_fn(32, 32, |x, y| if (x + y + k as u32) / 4 % 2 == 0 { Rgba([230, 60, 40, 255]) } else { Rgba([30, 60, 200, 255]) });
+        let mut coarse = fine.clone();
+        for (x, y, p) in coarse.enumerate_pixels_mut() {
+            if observed.get_pixel(x, y)[0] == 0 {
+                *p = Rgba([0, 0, 0, if panels.get_pixel(x, y)[0] > 0 { 255 } else { 0 }]);
+            }
+        }
+        fine.save(dir.join("fine.png")).unwrap();
+        coarse.save(dir.join("coarse.png")).unwrap();
+        observed.save(dir.join("observed_mask.png")).unwrap();
+        panels.save(dir.join("uv_mask.png")).unwrap();
+        manifest += &format!("{{\"id\":\"{id}\",\"category\":\"stripes\",\"dir\":\"stripes/{id}\",\"status\":\"done\"}}\n");
+    }
+    std::fs::write(root.join("manifest.jsonl"), manifest).unwrap();
+}
+
+fn train(data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let small = ["--channels", "4", "--downsamplings", "2", "--blocks", "1", "--d-channels", "4", "--seed", "3"];
+    Command::new(train_binary()).arg("--data").arg(data).arg("--out").arg(out).args(small).args(extra).output().expect("run train")
+}
+
+fn log_rows(out: &Path) -> Vec<String> {
+    std::fs::read_to_string(out.join("log.csv")).unwrap().lines().map(str::to_string).collect()
+}
+
+#[test]
+fn tiny_run_writes_model_log_grids_and_resumes() {
+    let root = tmp("train");
+    write_set(&root.join("data"), 6);
+    let run = root.join("run");
+    let out = train(&root.join("data"), &run, &["--epochs", "2", "--decay-epochs", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("5 training and 1 validation samples"), "a tenth held out: {stdout}");
+    let rows = log_rows(&run);
+    assert_eq!(rows.len(), 3, "header and one row per epoch: {rows:?}");
+    assert!(rows[0].starts_with("epoch,lr,loss_d"));
+    let second: Vec<&str> = rows[2].split(',').collect();
+    assert_eq!(second[1].parse::<f64>().unwrap(), 1e-4, "linear decay over the last two epochs: half the rate in the last");
+    for f in ["model.safetensors", "samples/epoch_001.png", "samples/epoch_002.png", "checkpoint/state.json", "checkpoint/optim_generator.bin"] {
+        assert!(run.join(f).is_file(), "{f} missing");
+    }
+    let model = std::fs::read(run.join("model.safetensors")).unwrap();
+    assert!(String::from_utf8_lossy(&model).contains("\"generator\""), "the shape travels in the metadata");
+
+    // Resume: one more epoch appends one row.
+    let out = train(&root.join("data"), &run, &["--epochs", "3", "--decay-epochs", "1", "--resume"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("resuming after epoch 2"));
+    assert_eq!(log_rows(&run).len(), 4);
+
+    // Same seed, same first epoch.
+    let again = root.join("again");
+    let out = train(&root.join("data"), &again, &["--epochs", "2", "--decay-epochs", "2"]);
+    assert!(out.status.success());
+    let cols = |r: &str| r.split(',').take(10).map(str::to_string).collect::<Vec<_>>();
+    assert_eq!(cols(&log_rows(&again)[1]), cols(&rows[1]), "losses and validation scores repeat with the seed");
+    std::fs::remove_dir_all(&root).ok();
+}
+
+#[test]
+fn missing_set_is_a_one_line_error() {
+    let root = tmp("train-bad");
+    let out = train(&root.join("nothing"), &root.join("run"), &[]);
+    assert_fails_with(&out, &["manifest.jsonl", "cannot read"]);
+    std::fs::remove_dir_all(&root).ok();
+}
