@@ -175,15 +175,9 @@ pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &Fi
     let front = View::load(&need(front, "front")?, front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
     let back = View::load(&need(back, "back")?, back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
     let mut fit = fit_with_progress(&Fitter::new(config.clone()), template, &front, &back, show)?;
-    let coarse = dir.join("texture_coarse.png");
-    fit.texture.save(&coarse).with_context(|| format!("{}: cannot write", coarse.display()))?;
     let (done, seconds) = complete(&fit.texture, &fit.observed, inpaint);
-    fit.texture = done;
-    write_outputs(dir, &fit, &front, &back)?;
-    let report = dir.join("report.json");
-    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report)?)?;
-    doc["inpainting"] = serde_json::json!({"method": inpaint.name(), "seconds": seconds});
-    std::fs::write(&report, serde_json::to_string_pretty(&doc)?)?;
+    let coarse = std::mem::replace(&mut fit.texture, done);
+    write_outputs(dir, &fit, &front, &back, Some(&Inpainted { coarse: &coarse, method: inpaint.name(), seconds }))?;
     Ok(fit)
 }
 
@@ -216,8 +210,19 @@ pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, bac
     Ok(fit?)
 }
 
-/// Writes every output of a fit into `dir`.
-pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View) -> Result<()> {
+/// What Phase II did to a fit's texture.
+pub struct Inpainted<'a> {
+    /// Phase I's texture, before inpainting.
+    pub coarse: &'a RgbaImage,
+    /// The inpainting method's name.
+    pub method: &'static str,
+    /// Seconds it took.
+    pub seconds: f64,
+}
+
+/// Writes every output of a fit into `dir` (with `texture_coarse.png` and
+/// the report's `inpainting` entry when the texture was inpainted).
+pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View, inpainted: Option<&Inpainted>) -> Result<()> {
     let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
         let path = dir.join(name);
         img(&path).with_context(|| format!("{}: cannot write", path.display()))
@@ -237,8 +242,12 @@ pub fn write_outputs(dir: &Path, fit: &Fit, front: &View, back: &View) -> Result
         write_labelme(&path, &fit.landmarks[i], &name, view.image.width(), view.image.height())
             .with_context(|| format!("{}: cannot write", path.display()))?;
     }
-    let report = serde_json::to_string_pretty(&fit.report)?;
-    std::fs::write(dir.join("report.json"), report)?;
+    let mut report = serde_json::to_value(&fit.report)?;
+    if let Some(p) = inpainted {
+        save(&|path| p.coarse.save(path), "texture_coarse.png")?;
+        report["inpainting"] = serde_json::json!({"method": p.method, "seconds": p.seconds});
+    }
+    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
     Ok(())
 }
 

@@ -297,7 +297,7 @@ impl Fitter {
         let faces = faces_tensor(&template.mesh.faces, &device);
         let (lo, hi) = template.mesh.bounds();
         let extent = lo.abs().max(hi.abs()).max_element();
-        let fitted = silhouette::fit(&deformer, &faces, extent, &targets, &cfg.weights, (cfg.steps, cfg.optimizer), cfg.sigma, &device, &mut |s, l| {
+        let fitted = silhouette::fit(&deformer, &faces, extent, &targets, &cfg.weights, cfg.steps, cfg.optimizer, cfg.sigma, &device, &mut |s, l| {
             events(Event::Step(s, l))
         });
         if fitted.losses.iter().any(|l| !l.is_finite()) || fitted.positions.iter().any(|p| !p.is_finite()) {

@@ -12,14 +12,12 @@ use image::{GrayImage, RgbaImage};
 
 /// One sample, ready for the network.
 pub struct Pair {
-    /// Input `[6, H, W]` values.
-    pub input: Vec<f32>,
+    /// The generator's input (its pre-filled texture is the diffusion baseline's result).
+    pub input: NetworkInput,
     /// Ground truth `[3, H, W]` in [-1, 1].
     pub truth: Vec<f32>,
     /// Panel mask `[1, H, W]` (1 inside).
     pub panels: Vec<f32>,
-    /// Padded size (H, W).
-    pub size: (usize, usize),
     /// The images, for validation scoring and sample grids.
     pub images: Sample,
 }
@@ -27,12 +25,12 @@ pub struct Pair {
 impl Pair {
     /// Tensors `(input [1,6,H,W], truth [1,3,H,W], panels [1,1,H,W])`, mirrored left-right if `flip`.
     pub fn tensors(&self, flip: bool, device: &Device) -> (Tensor<4>, Tensor<4>, Tensor<4>) {
-        let (h, w) = self.size;
+        let (h, w) = self.input.size;
         let t = |v: &Vec<f32>, c: usize| {
             let t = Tensor::<4>::from_data(TensorData::new(v.clone(), [1, c, h, w]), device);
             if flip { t.flip([3]) } else { t }
         };
-        (t(&self.input, INPUT_CHANNELS), t(&self.truth, 3), t(&self.panels, 1))
+        (t(&self.input.values, INPUT_CHANNELS), t(&self.truth, 3), t(&self.panels, 1))
     }
 }
 
@@ -53,7 +51,7 @@ pub fn load(dir: &Path, multiple: usize, each: &mut dyn FnMut()) -> Result<Vec<P
         let input = NetworkInput::new(&images.coarse, &images.observed, &images.panels, multiple);
         let truth = from_image(&images.fine, input.size);
         let panels = panel_values(&images.panels, input.size);
-        out.push(Pair { input: input.values, truth, panels, size: input.size, images });
+        out.push(Pair { input, truth, panels, images });
         each();
     }
     Ok(out)

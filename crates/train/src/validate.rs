@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use cloth2tex_inpaint::blend::{blend, residual_mask, BANDS};
-use cloth2tex_inpaint::{inpaint, Method, Pix2PixHd};
+use cloth2tex_inpaint::Pix2PixHd;
 use image::{imageops, Rgba, RgbaImage};
 use serde::Serialize;
 
@@ -33,7 +33,7 @@ pub fn baseline(val: &[Pair]) -> Scores {
     let mut s = Scores::default();
     for p in val {
         let i = &p.images;
-        add(&mut s, &cloth2tex_eval::score(&inpaint(&i.coarse, &i.observed, &i.panels, &Method::Diffusion), &i.fine, &i.panels), val.len());
+        add(&mut s, &cloth2tex_eval::score(&p.input.prefilled, &i.fine, &i.panels), val.len());
     }
     s
 }
@@ -46,7 +46,7 @@ pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Resul
     let mut shown: Vec<(RgbaImage, Vec<RgbaImage>, RgbaImage)> = Vec::new();
     for p in val {
         let i = &p.images;
-        let out = model.predict(&i.coarse, &i.observed, &i.panels);
+        let out = model.predict_input(&p.input);
         let done: Vec<RgbaImage> = BANDS.iter().map(|&b| blend(&i.coarse, &out, &residual_mask(&i.observed, &i.panels, b), &i.panels)).collect();
         for (s, d) in per_band.iter_mut().zip(&done) {
             add(s, &cloth2tex_eval::score(d, &i.fine, &i.panels), val.len());

@@ -96,7 +96,7 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         if let Some(o) = out {
             let d = o.join(&pair);
             std::fs::create_dir_all(&d)?;
-            write_outputs(&d, &fit, &front, &back)?;
+            write_outputs(&d, &fit, &front, &back, None)?;
         }
         let (masks, truths, views) = ([&front_mask, &back_mask], [&front_lm, &back_lm], [&front, &back]);
         let err: [Option<f32>; 2] = std::array::from_fn(|i| mean_distance(&fit.landmarks[i], truths[i]));

@@ -31,15 +31,14 @@ pub fn run(names: &[String], model: &Path, size: u32, runs: usize) -> Result<Vec
     let mut out = Vec::new();
     for n in names {
         let method: Method = crate::inpaint_args::method(n, model)?;
-        let mut times: Vec<f64> = (0..runs.max(1))
+        let times: Vec<f64> = (0..runs.max(1))
             .map(|_| {
                 let start = Instant::now();
                 inpaint(&texture, &observed, &panels, &method);
                 start.elapsed().as_secs_f64() * 1e3
             })
             .collect();
-        times.sort_by(f64::total_cmp);
-        out.push((n.clone(), times[times.len() / 2]));
+        out.push((n.clone(), super::median(times)));
     }
     Ok(out)
 }

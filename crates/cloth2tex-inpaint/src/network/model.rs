@@ -88,10 +88,14 @@ impl Pix2PixHd {
 
     /// The raw network output for `texture` (before blending).
     pub fn predict(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
-        let input = NetworkInput::new(texture, observed, panels, self.multiple());
+        self.predict_input(&NetworkInput::new(texture, observed, panels, self.multiple()))
+    }
+
+    /// The raw network output for an input already built (built with [`Pix2PixHd::multiple`]).
+    pub fn predict_input(&self, input: &NetworkInput) -> RgbaImage {
         let out = self.generator.forward(input.tensor(&self.device));
         let values = out.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 output");
-        to_image(&values, input.size, texture.width(), texture.height())
+        to_image(&values, input.size, input.prefilled.width(), input.prefilled.height())
     }
 
     /// Completes `texture`: the network's output blended into the residual
