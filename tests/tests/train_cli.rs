@@ -77,6 +77,16 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("resuming after epoch 2"));
     assert_eq!(log_rows(&run).len(), 4);
 
+    // Band selection on a validation set only: the training set is not read.
+    let picked = root.join("picked");
+    let mut args = vec!["--val".to_string(), root.join("data").display().to_string(), "--select-band".into()];
+    args.push(run.join("model.safetensors").display().to_string());
+    let out = train(&root.join("absent"), &picked, &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("0 training and 6 validation samples"));
+    let meta = String::from_utf8_lossy(&std::fs::read(picked.join("model.safetensors")).unwrap()).to_string();
+    assert!(meta.contains("\"band\"") && meta.contains("\"resolution\":\"32\""), "band and training size in the metadata");
+
     // Same seed, same first epoch.
     let again = root.join("again");
     let out = train(&root.join("data"), &again, &["--epochs", "2", "--decay-epochs", "2"]);

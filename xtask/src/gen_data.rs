@@ -54,8 +54,8 @@ pub struct GenDataArgs {
     /// Silhouette-matching steps of Phase I.
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,
-    /// Optimiser of Phase I's silhouette matching (`adam`, `uniform`).
-    #[arg(long, default_value = "adam")]
+    /// Optimiser of Phase I's silhouette matching (`regional`, `uniform`, `adam`).
+    #[arg(long, default_value = "regional")]
     optimizer: cloth2tex_fit::Optimizer,
     /// Landmark noise (pixels, standard deviation) added to the projected
     /// template landmarks, the size of hand-placement errors.

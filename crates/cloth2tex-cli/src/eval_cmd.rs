@@ -56,6 +56,17 @@ struct Row {
     seconds: f64,
 }
 
+/// The scores of one sample under one (recovery, inpainting).
+#[derive(Serialize)]
+struct SampleRow {
+    id: String,
+    category: String,
+    recovery: String,
+    inpainting: String,
+    ssim: f64,
+    psnr: f64,
+}
+
 /// Sums of scores of one (recovery, inpainting, category).
 #[derive(Default)]
 struct Acc {
@@ -157,6 +168,7 @@ pub fn run(args: EvalArgs) -> Result<()> {
         .with_prefix("eval");
     let mut acc: BTreeMap<(String, String, String), Acc> = BTreeMap::new();
     let mut grids: BTreeMap<String, RgbaImage> = BTreeMap::new();
+    let mut per_sample = Vec::new();
     for (dir, meta) in &list {
         let category = meta["category"].as_str().unwrap_or("?").to_string();
         bar.set_message(category.clone());
@@ -173,6 +185,14 @@ pub fn run(args: EvalArgs) -> Result<()> {
                 let done = inpaint(&tex, &observed, &panels, m);
                 let seconds = secs + start.elapsed().as_secs_f64();
                 let s = score(&done, &truth, &panels);
+                per_sample.push(SampleRow {
+                    id: meta["id"].as_str().unwrap_or("?").into(),
+                    category: category.clone(),
+                    recovery: rec.clone(),
+                    inpainting: m.name().into(),
+                    ssim: s.ssim,
+                    psnr: s.psnr,
+                });
                 for cat in [category.clone(), "all".to_string()] {
                     acc.entry((rec.clone(), m.name().to_string(), cat)).or_default().add(&s, seconds);
                 }
@@ -194,7 +214,7 @@ pub fn run(args: EvalArgs) -> Result<()> {
         for (cat, g) in &grids {
             g.save(dir.join(format!("grid_{cat}.png")))?;
         }
-        let doc = serde_json::json!({"data": args.data, "rows": rows, "real": real});
+        let doc = serde_json::json!({"data": args.data, "rows": rows, "real": real, "samples": per_sample});
         std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&doc)?)?;
         std::fs::write(dir.join("report.md"), markdown(&rows, real.as_ref(), list.len()))?;
         Ok(())

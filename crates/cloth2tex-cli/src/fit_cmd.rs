@@ -72,9 +72,10 @@ pub struct FitArgs {
     /// posed and textured, rendered front and back.
     #[arg(long, value_name = "CATEGORY")]
     example: Option<String>,
-    /// Optimiser of silhouette matching: `adam` (best silhouettes on real
-    /// photos) or `uniform` (least texture distortion).
-    #[arg(long, default_value = "adam")]
+    /// Optimiser of silhouette matching: `regional` (the balance), `adam`
+    /// (tightest silhouettes on real photos) or `uniform` (least texture
+    /// distortion).
+    #[arg(long, default_value = "regional")]
     optimizer: Optimizer,
     /// Phase II: inpainting.
     #[command(flatten)]

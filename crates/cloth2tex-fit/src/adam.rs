@@ -1,15 +1,13 @@
 //! Adam on a flat parameter vector (the graph's few thousand numbers).
 
-use std::ops::Range;
-
 /// Adam state (betas 0.9 / 0.999).
 pub struct Adam {
     m: Vec<f32>,
     v: Vec<f32>,
     t: i32,
-    /// Parameter groups normalised by one shared second moment (their
-    /// largest) instead of one per parameter; empty: plain Adam.
-    uniform: Vec<Range<usize>>,
+    /// Parameter groups (index lists) normalised by one shared second
+    /// moment (their largest) instead of one per parameter; empty: plain Adam.
+    uniform: Vec<Vec<usize>>,
 }
 
 impl Adam {
@@ -22,7 +20,7 @@ impl Adam {
     /// the group's largest gradient magnitude: parameters with small
     /// gradients take proportionally small steps, instead of full-size
     /// steps that random-walk them.
-    pub fn uniform(n: usize, groups: Vec<Range<usize>>) -> Self {
+    pub fn uniform(n: usize, groups: Vec<Vec<usize>>) -> Self {
         Adam { uniform: groups, ..Adam::new(n) }
     }
 
@@ -37,9 +35,9 @@ impl Adam {
             self.v[i] = b2 * self.v[i] + (1.0 - b2) * g * g;
         }
         let mut scale: Vec<f32> = self.v.iter().map(|v| (v / c2).sqrt()).collect();
-        for r in &self.uniform {
-            let top = scale[r.clone()].iter().copied().fold(0.0, f32::max);
-            scale[r.clone()].iter_mut().for_each(|s| *s = top);
+        for group in &self.uniform {
+            let top = group.iter().map(|&i| scale[i]).fold(0.0, f32::max);
+            group.iter().for_each(|&i| scale[i] = top);
         }
         for i in 0..params.len() {
             params[i] -= lr[i] * (self.m[i] / c1) / (scale[i] + eps);
@@ -53,7 +51,7 @@ mod tests {
 
     #[test]
     fn uniform_steps_are_proportional_to_the_gradients() {
-        let (mut plain, mut shared) = (Adam::new(2), Adam::uniform(2, vec![0..2]));
+        let (mut plain, mut shared) = (Adam::new(2), Adam::uniform(2, vec![vec![0, 1]]));
         let (mut a, mut b) = ([0f32; 2], [0f32; 2]);
         plain.step(&mut a, &[1.0, 0.01], &[0.1, 0.1]);
         shared.step(&mut b, &[1.0, 0.01], &[0.1, 0.1]);

@@ -38,6 +38,8 @@ pub struct Deformer {
     face_b: Tensor<1, Int>,
     /// Number of graph nodes.
     pub node_count: usize,
+    /// Each node's graph neighbours.
+    pub neighbours: Vec<Vec<u32>>,
 }
 
 fn column<const D: usize>(t: Tensor<D>, k: usize) -> Tensor<D> {
@@ -50,10 +52,7 @@ fn column<const D: usize>(t: Tensor<D>, k: usize) -> Tensor<D> {
 pub fn cross(a: Tensor<2>, b: Tensor<2>) -> Tensor<2> {
     let (ax, ay, az) = (column(a.clone(), 0), column(a.clone(), 1), column(a, 2));
     let (bx, by, bz) = (column(b.clone(), 0), column(b.clone(), 1), column(b, 2));
-    Tensor::cat(
-        vec![ay.clone() * bz.clone() - az.clone() * by.clone(), az * bx.clone() - ax.clone() * bz, ax * by - ay * bx],
-        1,
-    )
+    Tensor::cat(vec![ay.clone() * bz.clone() - az.clone() * by.clone(), az * bx.clone() - ax.clone() * bz, ax * by - ay * bx], 1)
 }
 
 /// Rotation matrices `[N, 3, 3]` from axis-angle vectors `[N, 3]` (Rodrigues).
@@ -106,6 +105,7 @@ impl Deformer {
             face_a: index_tensor(fa, device),
             face_b: index_tensor(fb, device),
             node_count: g.nodes.len(),
+            neighbours: g.neighbours.clone(),
         }
     }
 

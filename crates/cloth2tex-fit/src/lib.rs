@@ -8,6 +8,7 @@ pub mod deform;
 pub mod frame;
 pub mod inputs;
 pub mod optimize;
+pub mod regions;
 pub mod scaling;
 pub mod shard;
 pub mod silhouette;
@@ -82,21 +83,26 @@ pub struct FitConfig {
     pub optimizer: Optimizer,
 }
 
-/// The optimiser of silhouette matching; the two trade silhouette fit on
+/// The optimiser of silhouette matching; they trade silhouette fit on
 /// real photos against texture fidelity (README, Benchmarks).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Optimizer {
-    /// Adam, one step scale per parameter (learning rate 0.002): the best
-    /// silhouettes on real photos, whose garments need large deformations.
-    #[default]
+    /// Adam, one step scale per parameter (learning rate 0.002): the
+    /// tightest silhouettes on real photos, but the surface wobbles inside
+    /// the silhouette and smears the texture.
     Adam,
-    /// Adam with one step scale per group (rotations, translations), the
-    /// group's largest (learning rate 0.005): nodes with tiny gradients
-    /// take tiny steps, so the surface does not wobble inside the
-    /// silhouette and textures come out undistorted; slower to reach far
-    /// mask pixels.
+    /// Adam with one step scale for all rotations and one for all
+    /// translations, the largest (learning rate 0.005): nodes with tiny
+    /// gradients take tiny steps, so textures come out undistorted; slow to
+    /// reach far mask pixels.
     Uniform,
+    /// As `Uniform`, with one step scale per region of the graph (8 regions,
+    /// learning rate 0.005): each region (a sleeve, a hood, a leg) moves at
+    /// its own pace. Silhouettes nearly as tight as `Adam`, textures nearly
+    /// as clean as `Uniform`.
+    #[default]
+    Regional,
 }
 
 impl std::str::FromStr for Optimizer {
@@ -106,7 +112,8 @@ impl std::str::FromStr for Optimizer {
         match s {
             "adam" => Ok(Optimizer::Adam),
             "uniform" => Ok(Optimizer::Uniform),
-            other => Err(format!("unknown optimiser `{other}` (adam, uniform)")),
+            "regional" => Ok(Optimizer::Regional),
+            other => Err(format!("unknown optimiser `{other}` (regional, uniform, adam)")),
         }
     }
 }
@@ -131,7 +138,7 @@ impl Default for FitConfig {
             texture_size: 512,
             weights: Weights::default(),
             texture: TextureMethod::Bake,
-            optimizer: Optimizer::Adam,
+            optimizer: Optimizer::Regional,
         }
     }
 }
@@ -261,7 +268,13 @@ impl Fitter {
             let landmarks: Vec<(u32, Vec2)> =
                 view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
             if view.landmarks.is_empty() {
-                warn(format!("{}: no landmarks given: the landmark term is off for this view and its landmarks are read off the fit", view.source.display()), events);
+                warn(
+                    format!(
+                        "{}: no landmarks given: the landmark term is off for this view and its landmarks are read off the fit",
+                        view.source.display()
+                    ),
+                    events,
+                );
             } else if landmarks.is_empty() {
                 warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
             }
@@ -312,15 +325,13 @@ impl Fitter {
         mesh.positions = fitted.positions;
 
         // Cameras at input resolution.
-        let cameras: [OrthoCamera; 2] = std::array::from_fn(|i| {
-            frames[i].photo_camera(&targets[i].camera, views[i].image.width(), views[i].image.height())
-        });
+        let cameras: [OrthoCamera; 2] =
+            std::array::from_fn(|i| frames[i].photo_camera(&targets[i].camera, views[i].image.width(), views[i].image.height()));
 
         // 3. Texture recovery.
         let t0 = Instant::now();
         events(Event::Stage("texture", 1));
-        let photos: Vec<bake::Photo> =
-            (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
+        let photos: Vec<bake::Photo> = (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
         let uv = bake::UvRaster::new(&mesh, cfg.texture_size);
         let (baked, observed) = bake::bake(&mesh, &photos, &uv);
         events(Event::Step(0, 0.0));

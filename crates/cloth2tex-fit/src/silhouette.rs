@@ -9,6 +9,7 @@ use image::GrayImage;
 
 use crate::adam::Adam;
 use crate::deform::{index_tensor, matrix, Deformer};
+use crate::regions::regions;
 use crate::{Optimizer, Weights};
 
 /// What one view contributes to the loss.
@@ -51,8 +52,22 @@ fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
 fn first_lr(optimizer: Optimizer) -> f32 {
     match optimizer {
         Optimizer::Adam => 0.002,
-        Optimizer::Uniform => 0.005,
+        Optimizer::Uniform | Optimizer::Regional => 0.005,
     }
+}
+
+/// Regions of the graph of the `Regional` optimiser.
+pub const REGIONS: usize = 8;
+
+/// Parameter groups sharing a step scale: the rotations and the
+/// translations of each of `k` graph regions (parameters of node `i`:
+/// rotation at `3i..3i+3`, translation at `3(n+i)..3(n+i)+3`).
+fn groups(deformer: &Deformer, k: usize) -> Vec<Vec<usize>> {
+    let n = deformer.node_count;
+    regions(&deformer.neighbours, k)
+        .into_iter()
+        .flat_map(|r| [0, n].map(|base| r.iter().flat_map(|&i| (0..3).map(move |c| 3 * (base + i) + c)).collect()))
+        .collect()
 }
 
 /// Final learning rate as a fraction of the first.
@@ -88,14 +103,16 @@ pub fn fit(
 ) -> Fitted {
     let n = deformer.node_count;
     let mut params = vec![0f32; n * 6];
-    // Uniform: one step scale per group (rotations, translations). Plain
-    // Adam gives interior nodes, whose gradients are tiny, full-size steps
-    // that make the surface wobble inside the silhouette and smear the
-    // texture (synthetic pairs: SSIM 0.75 -> 0.85), but it reaches far mask
-    // pixels faster (catalog IoU 0.977 vs 0.95).
+    // Plain Adam gives interior nodes, whose gradients are tiny, full-size
+    // steps that make the surface wobble inside the silhouette and smear
+    // the texture; one step scale per group (the group's largest gradient)
+    // removes the wobble. One group for the whole graph (`Uniform`) is slow
+    // to pull sleeves and hoods out to the mask; one per region of the graph
+    // (`Regional`) lets each region move at its own pace (README, Benchmarks).
     let mut adam = match optimizer {
         Optimizer::Adam => Adam::new(n * 6),
-        Optimizer::Uniform => Adam::uniform(n * 6, vec![0..n * 3, n * 3..n * 6]),
+        Optimizer::Uniform => Adam::uniform(n * 6, groups(deformer, 1)),
+        Optimizer::Regional => Adam::uniform(n * 6, groups(deformer, REGIONS)),
     };
     let lr0 = first_lr(optimizer);
     let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { lr0 } else { lr0 * extent }).collect();

@@ -15,11 +15,17 @@ const SMALL: GeneratorConfig = GeneratorConfig { channels: 4, downsamplings: 2, 
 fn sample() -> (RgbaImage, GrayImage, GrayImage) {
     let (w, h) = (24, 20);
     let panels = GrayImage::from_fn(w, h, |x, y| Luma([if (2..22).contains(&x) && (2..18).contains(&y) { 255 } else { 0 }]));
-    let observed = GrayImage::from_fn(w, h, |x, y| Luma([if panels.get_pixel(x, y)[0] > 0 && !((8..12).contains(&x) && (8..12).contains(&y)) { 255 } else { 0 }]));
+    let observed = GrayImage::from_fn(w, h, |x, y| {
+        Luma([if panels.get_pixel(x, y)[0] > 0 && !((8..12).contains(&x) && (8..12).contains(&y)) { 255 } else { 0 }])
+    });
     let texture = RgbaImage::from_fn(w, h, |x, y| {
         let on = observed.get_pixel(x, y)[0] > 0;
         let v = if (x / 3) % 2 == 0 { 220 } else { 40 };
-        if on { Rgba([v, 100, 255 - v, 255]) } else { Rgba([0, 0, 0, if panels.get_pixel(x, y)[0] > 0 { 255 } else { 0 }]) }
+        if on {
+            Rgba([v, 100, 255 - v, 255])
+        } else {
+            Rgba([0, 0, 0, if panels.get_pixel(x, y)[0] > 0 { 255 } else { 0 }])
+        }
     });
     (texture, observed, panels)
 }
@@ -28,7 +34,7 @@ fn sample() -> (RgbaImage, GrayImage, GrayImage) {
 fn untrained_generator_returns_its_prefilled_input() {
     let device = Device::flex();
     let (t, o, p) = sample();
-    let model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, device);
+    let model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, 256, device);
     let out = model.predict(&t, &o, &p);
     let input = NetworkInput::new(&t, &o, &p, model.multiple());
     assert_eq!(input.size, (20, 24), "already multiples of 4");
@@ -41,11 +47,29 @@ fn untrained_generator_returns_its_prefilled_input() {
 }
 
 #[test]
+fn textures_above_the_training_size_get_the_full_size_prefill_plus_a_scaled_correction() {
+    let device = Device::flex();
+    let (t, o, p) = sample();
+    // Trained at 12: the 24 x 20 texture runs through the network at 12 x 10.
+    let mut model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, 12, device);
+    let full = NetworkInput::new(&t, &o, &p, model.multiple()).prefilled;
+    let out = model.predict(&t, &o, &p);
+    assert_eq!(out.dimensions(), (24, 20));
+    // The untrained network's correction is zero: the full-size prefill comes back exactly.
+    for (x, y, q) in out.enumerate_pixels() {
+        let e = full.get_pixel(x, y);
+        assert!((0..3).all(|c| q[c] == e[c]), "({x}, {y}): {q:?} vs {e:?}");
+    }
+    model.resolution = 256;
+    assert_eq!(model.predict(&t, &o, &p).dimensions(), (24, 20));
+}
+
+#[test]
 fn sides_are_padded_to_the_stride_and_cropped_back() {
     let device = Device::flex();
     let (t, o, p) = sample();
     let cfg = GeneratorConfig { downsamplings: 3, ..SMALL };
-    let model = Pix2PixHd::new(Generator::new(&cfg, &device), cfg, 1, device);
+    let model = Pix2PixHd::new(Generator::new(&cfg, &device), cfg, 1, 256, device);
     assert_eq!(NetworkInput::new(&t, &o, &p, 8).size, (24, 24));
     assert_eq!(model.complete(&t, &o, &p).dimensions(), (24, 20));
 }
@@ -77,7 +101,7 @@ fn trained(steps: usize) -> (Pix2PixHd, Vec<f32>) {
         let grads = GradientsParams::from_grads(loss.backward(), &g);
         g = opt.step(1e-2, g, grads);
     }
-    (Pix2PixHd::new(g.valid(), SMALL, 2, Device::flex()), losses)
+    (Pix2PixHd::new(g.valid(), SMALL, 2, 200, Device::flex()), losses)
 }
 
 #[test]
@@ -97,7 +121,7 @@ fn model_round_trips_through_safetensors() {
     let path = dir.join("m.safetensors");
     model.save(&path).unwrap();
     let back = Pix2PixHd::load(&path).unwrap();
-    assert_eq!((back.config, back.band), (SMALL, 2));
+    assert_eq!((back.config, back.band, back.resolution), (SMALL, 2, 200));
     let (t, o, p) = sample();
     assert_eq!(model.predict(&t, &o, &p), back.predict(&t, &o, &p));
     assert_ne!(model.predict(&t, &o, &p), NetworkInput::new(&t, &o, &p, 4).prefilled, "trained output differs from the input");

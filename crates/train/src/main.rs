@@ -20,6 +20,7 @@ use burn::prelude::*;
 use clap::Parser;
 use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
 use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, INPUT_CHANNELS};
+use cloth2tex_inpaint::network::model::DEFAULT_RESOLUTION;
 use cloth2tex_inpaint::Pix2PixHd;
 use cloth2tex_mesh::spec::SplitMix64;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -75,7 +76,8 @@ struct Args {
     resume: bool,
     /// Do not train: load this model, pick its residual-mask band on the
     /// validation set and save it as `--out`/model.safetensors (for a
-    /// validation set made by a newer Phase I than the training set).
+    /// validation set made by a newer Phase I than the training set); with
+    /// `--val`, `--data` is not read.
     #[arg(long)]
     select_band: Option<PathBuf>,
     /// Validation samples shown in each epoch's grid.
@@ -86,7 +88,7 @@ struct Args {
 /// The device training runs on: Flex, or wgpu with `--features wgpu`.
 fn device() -> Device {
     #[cfg(feature = "wgpu")]
-    let d = Device::wgpu(burn::tensor::DeviceKind::DiscreteGpu);
+    let d = Device::wgpu(burn::tensor::DeviceKind::DiscreteGpu(0));
     #[cfg(not(feature = "wgpu"))]
     let d = Device::flex();
     d.autodiff()
@@ -129,22 +131,29 @@ fn run(args: Args) -> Result<()> {
 
     let loading = bar(0, "loading");
     let mut tick = || loading.inc(1);
-    let mut train = data::load(&args.data, multiple, &mut tick).with_context(|| format!("training set {}", args.data.display()))?;
-    let val = match &args.val {
-        Some(v) => data::load(v, multiple, &mut tick).with_context(|| format!("validation set {}", v.display()))?,
+    let load_train = |tick: &mut dyn FnMut()| data::load(&args.data, multiple, tick).with_context(|| format!("training set {}", args.data.display()));
+    let (mut train, val) = match &args.val {
+        // Choosing a model's band needs only the validation set.
+        Some(v) => {
+            let val = data::load(v, multiple, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
+            (if args.select_band.is_some() { Vec::new() } else { load_train(&mut tick)? }, val)
+        }
         None => {
-            if train.len() < 2 {
+            let all = load_train(&mut tick)?;
+            if all.len() < 2 {
                 bail!("{}: at least 2 samples are needed to hold one out for validation (or give --val)", args.data.display());
             }
-            let order = shuffled(train.len(), args.seed ^ 0x5EED);
-            let held: Vec<usize> = order[..train.len().div_ceil(10)].to_vec();
-            let mut kept = Vec::new();
-            let mut out = Vec::new();
-            for (i, p) in train.into_iter().enumerate() {
-                if held.contains(&i) { out.push(p) } else { kept.push(p) }
+            let order = shuffled(all.len(), args.seed ^ 0x5EED);
+            let held: Vec<usize> = order[..all.len().div_ceil(10)].to_vec();
+            let (mut kept, mut out) = (Vec::new(), Vec::new());
+            for (i, p) in all.into_iter().enumerate() {
+                if held.contains(&i) {
+                    out.push(p)
+                } else {
+                    kept.push(p)
+                }
             }
-            train = kept;
-            out
+            (kept, out)
         }
     };
     if let Some(n) = args.limit {
@@ -218,7 +227,8 @@ fn run(args: Args) -> Result<()> {
         let seconds = start.elapsed().as_secs_f64();
         let n = order.len().max(1) as f64;
 
-        let mut model = Pix2PixHd::new(generator.valid(), gconf, 0, Device::flex());
+        let side = train.first().map_or(DEFAULT_RESOLUTION, |p| p.images.fine.width().max(p.images.fine.height()));
+        let mut model = Pix2PixHd::new(generator.valid(), gconf, 0, side, Device::flex());
         let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join(format!("samples/epoch_{:03}.png", epoch + 1)))?;
         model.band = band;
         let best = scores.ssim > state.best_ssim;

@@ -42,8 +42,8 @@ pub enum BenchCommand {
         /// Silhouette-matching steps.
         #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
         steps: usize,
-        /// Optimiser of silhouette matching (`adam`, `uniform`).
-        #[arg(long, default_value = "adam")]
+        /// Optimiser of silhouette matching (`regional`, `uniform`, `adam`).
+        #[arg(long, default_value = "regional")]
         optimizer: cloth2tex_fit::Optimizer,
         /// Print one JSON object.
         #[arg(long)]
@@ -87,8 +87,8 @@ pub struct CatalogArgs {
     /// Silhouette-matching steps.
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
     steps: usize,
-    /// Optimiser of silhouette matching (`adam`, `uniform`).
-    #[arg(long, default_value = "adam")]
+    /// Optimiser of silhouette matching (`regional`, `uniform`, `adam`).
+    #[arg(long, default_value = "regional")]
     optimizer: cloth2tex_fit::Optimizer,
     /// Working resolution of silhouette matching (pixels).
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().work_size)]

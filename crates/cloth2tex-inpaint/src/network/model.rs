@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use burn::prelude::*;
 use burn::store::{ModuleSnapshot, SafetensorsStore};
-use image::{GrayImage, RgbaImage};
+use image::imageops::{self, FilterType};
+use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbaImage};
 
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
@@ -17,6 +18,12 @@ const CONFIG_KEY: &str = "generator";
 
 /// Metadata key of the residual mask's band width.
 const BAND_KEY: &str = "band";
+
+/// Metadata key of the texture side the network was trained at.
+const RESOLUTION_KEY: &str = "resolution";
+
+/// Training texture side assumed for model files without [`RESOLUTION_KEY`].
+pub const DEFAULT_RESOLUTION: u32 = 256;
 
 /// Why a model could not be loaded or saved.
 #[derive(Debug, thiserror::Error)]
@@ -52,13 +59,16 @@ pub struct Pix2PixHd {
     pub config: GeneratorConfig,
     /// Width (texels) of the band around the holes that its output also replaces.
     pub band: u32,
+    /// Texture side it was trained at: larger textures are completed at
+    /// this size and the network's correction is scaled up.
+    pub resolution: u32,
     device: Device,
 }
 
 impl Pix2PixHd {
     /// Wraps a generator (for instance one being trained).
-    pub fn new(generator: Generator, config: GeneratorConfig, band: u32, device: Device) -> Self {
-        Pix2PixHd { generator, config, band, device }
+    pub fn new(generator: Generator, config: GeneratorConfig, band: u32, resolution: u32, device: Device) -> Self {
+        Pix2PixHd { generator, config, band, resolution, device }
     }
 
     /// Loads a model saved by [`Pix2PixHd::save`] onto the Flex CPU backend.
@@ -67,17 +77,22 @@ impl Pix2PixHd {
         let text = meta[CONFIG_KEY].as_str().ok_or_else(|| error(path, format!("no `{CONFIG_KEY}` metadata: not a cloth2tex inpainting model")))?;
         let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| error(path, format!("bad `{CONFIG_KEY}` metadata: {e}")))?;
         let band = meta[BAND_KEY].as_str().and_then(|b| b.parse().ok()).ok_or_else(|| error(path, format!("no `{BAND_KEY}` metadata")))?;
+        let resolution = meta[RESOLUTION_KEY].as_str().and_then(|r| r.parse().ok()).unwrap_or(DEFAULT_RESOLUTION);
         let device = Device::flex();
         let mut generator = Generator::new(&config, &device);
         let mut store = SafetensorsStore::from_file(path);
         generator.load_from(&mut store).map_err(|e| error(path, format!("weights do not fit the generator: {e:?}")))?;
-        Ok(Pix2PixHd { generator, config, band, device })
+        Ok(Pix2PixHd { generator, config, band, resolution, device })
     }
 
     /// Saves the generator's weights and shape as SafeTensors.
     pub fn save(&self, path: &Path) -> Result<(), ModelError> {
         let config = serde_json::to_string(&self.config).expect("config serialises");
-        let mut store = SafetensorsStore::from_file(path).metadata(CONFIG_KEY, config).metadata(BAND_KEY, self.band.to_string()).overwrite(true);
+        let mut store = SafetensorsStore::from_file(path)
+            .metadata(CONFIG_KEY, config)
+            .metadata(BAND_KEY, self.band.to_string())
+            .metadata(RESOLUTION_KEY, self.resolution.to_string())
+            .overwrite(true);
         self.generator.save_into(&mut store).map_err(|e| error(path, format!("cannot write: {e:?}")))
     }
 
@@ -86,16 +101,48 @@ impl Pix2PixHd {
         1 << self.config.downsamplings
     }
 
-    /// The raw network output for `texture` (before blending).
+    /// The raw network output for `texture` (before blending). A texture
+    /// larger than [`Pix2PixHd::resolution`] is pre-filled at full size, run
+    /// through the network at the training size, and the network's
+    /// correction (output minus input) is scaled up bilinearly and added:
+    /// the scale the network learnt, and a quarter of the work at 512.
     pub fn predict(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
-        self.predict_input(&NetworkInput::new(texture, observed, panels, self.multiple()))
+        let full = NetworkInput::new(texture, observed, panels, self.multiple());
+        let (w, h) = texture.dimensions();
+        let scale = self.resolution as f32 / w.max(h) as f32;
+        if scale >= 1.0 {
+            return self.predict_input(&full);
+        }
+        let (sw, sh) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
+        let shrink = |m: &GrayImage| threshold(&imageops::resize(m, sw, sh, FilterType::Triangle));
+        let small_panels = shrink(panels);
+        let small =
+            NetworkInput::new(&imageops::resize(&full.prefilled, sw, sh, FilterType::Triangle), &shrink(observed), &small_panels, self.multiple());
+        let out = self.forward(&small);
+        let plane = small.size.0 * small.size.1;
+        let correction = Rgb32FImage::from_fn(sw, sh, |x, y| {
+            let i = y as usize * small.size.1 + x as usize;
+            let inside = small_panels.get_pixel(x, y)[0] > 127;
+            Rgb(std::array::from_fn(|c| if inside { (out[c * plane + i] - small.values[c * plane + i]) * 127.5 } else { 0.0 }))
+        });
+        let correction = imageops::resize(&correction, w, h, FilterType::Triangle);
+        let mut done = full.prefilled;
+        for (p, d) in done.pixels_mut().zip(correction.pixels()) {
+            (0..3).for_each(|c| p[c] = (p[c] as f32 + d[c]).round().clamp(0.0, 255.0) as u8);
+            p[3] = 255;
+        }
+        done
     }
 
     /// The raw network output for an input already built (built with [`Pix2PixHd::multiple`]).
     pub fn predict_input(&self, input: &NetworkInput) -> RgbaImage {
+        to_image(&self.forward(input), input.size, input.prefilled.width(), input.prefilled.height())
+    }
+
+    /// The generator's output values `[3, H', W']` in [-1, 1].
+    fn forward(&self, input: &NetworkInput) -> Vec<f32> {
         let out = self.generator.forward(input.tensor(&self.device));
-        let values = out.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 output");
-        to_image(&values, input.size, input.prefilled.width(), input.prefilled.height())
+        out.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 output")
     }
 
     /// Completes `texture`: the network's output blended into the residual
@@ -105,4 +152,9 @@ impl Pix2PixHd {
         let out = self.predict(texture, observed, panels);
         blend(texture, &out, &residual_mask(observed, panels, self.band), panels)
     }
+}
+
+/// A resized mask back to 0 / 255.
+fn threshold(m: &GrayImage) -> GrayImage {
+    GrayImage::from_fn(m.width(), m.height(), |x, y| Luma([if m.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
 }

@@ -5,6 +5,8 @@
 #![allow(deprecated)]
 
 mod autodiff;
+#[cfg(feature = "wgpu")]
+mod cube;
 mod host;
 pub mod kernels;
 
@@ -15,7 +17,7 @@ use host::{faces, float_tensor, floats, ints, points};
 
 /// Rasterisation primitives. Positions are `[V, 3]` (pixel x, pixel y, depth);
 /// faces are `[F, 3]` vertex indices.
-#[backend_extension(Autodiff, Flex, NdArray)]
+#[backend_extension(Autodiff, Flex, NdArray, Cube: cfg(feature = "wgpu"))]
 pub trait RasterBackend: Backend {
     /// Hard raster with a z-buffer: the visible face per pixel `[H, W]`
     /// (-1 for background). Not differentiable.
