@@ -24,7 +24,15 @@ fn gpu() -> Option<Device> {
     }
     std::env::set_var("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()));
     let kind = if std::env::var("CLOTH2TEX_WGPU").as_deref() == Ok("gpu") { DeviceKind::DiscreteGpu(0) } else { DeviceKind::Cpu };
-    Some(Device::wgpu(kind))
+    let device = Device::wgpu(kind);
+    // The adapter is opened on first use: a driver that cannot run is a skip, not a failure.
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Tensor::<1>::zeros([1], &device).into_data())) {
+        Ok(_) => Some(device),
+        Err(_) => {
+            eprintln!("SKIPPED: the Vulkan driver found could not open a wgpu device");
+            None
+        }
+    }
 }
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
