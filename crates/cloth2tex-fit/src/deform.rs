@@ -52,7 +52,10 @@ fn column<const D: usize>(t: Tensor<D>, k: usize) -> Tensor<D> {
 pub fn cross(a: Tensor<2>, b: Tensor<2>) -> Tensor<2> {
     let (ax, ay, az) = (column(a.clone(), 0), column(a.clone(), 1), column(a, 2));
     let (bx, by, bz) = (column(b.clone(), 0), column(b.clone(), 1), column(b, 2));
-    Tensor::cat(vec![ay.clone() * bz.clone() - az.clone() * by.clone(), az * bx.clone() - ax.clone() * bz, ax * by - ay * bx], 1)
+    Tensor::cat(
+        vec![ay.clone() * bz.clone() - az.clone() * by.clone(), az * bx.clone() - ax.clone() * bz, ax * by - ay * bx],
+        1,
+    )
 }
 
 /// Rotation matrices `[N, 3, 3]` from axis-angle vectors `[N, 3]` (Rodrigues).

@@ -12,6 +12,7 @@ use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbaImage};
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
 use crate::blend::{blend, residual_mask};
+use crate::diffuse;
 
 /// Metadata key of the generator's shape.
 const CONFIG_KEY: &str = "generator";
@@ -107,17 +108,18 @@ impl Pix2PixHd {
     /// correction (output minus input) is scaled up bilinearly and added:
     /// the scale the network learnt, and a quarter of the work at 512.
     pub fn predict(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
-        let full = NetworkInput::new(texture, observed, panels, self.multiple());
         let (w, h) = texture.dimensions();
         let scale = self.resolution as f32 / w.max(h) as f32;
         if scale >= 1.0 {
-            return self.predict_input(&full);
+            return self.predict_input(&NetworkInput::new(texture, observed, panels, self.multiple()));
         }
+        // Only the full-size pre-fill is needed here, not a full-size network input.
+        let prefilled = diffuse(texture, observed, panels);
         let (sw, sh) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
         let shrink = |m: &GrayImage| threshold(&imageops::resize(m, sw, sh, FilterType::Triangle));
         let small_panels = shrink(panels);
         let small =
-            NetworkInput::new(&imageops::resize(&full.prefilled, sw, sh, FilterType::Triangle), &shrink(observed), &small_panels, self.multiple());
+            NetworkInput::new(&imageops::resize(&prefilled, sw, sh, FilterType::Triangle), &shrink(observed), &small_panels, self.multiple());
         let out = self.forward(&small);
         let plane = small.size.0 * small.size.1;
         let correction = Rgb32FImage::from_fn(sw, sh, |x, y| {
@@ -126,7 +128,7 @@ impl Pix2PixHd {
             Rgb(std::array::from_fn(|c| if inside { (out[c * plane + i] - small.values[c * plane + i]) * 127.5 } else { 0.0 }))
         });
         let correction = imageops::resize(&correction, w, h, FilterType::Triangle);
-        let mut done = full.prefilled;
+        let mut done = prefilled;
         for (p, d) in done.pixels_mut().zip(correction.pixels()) {
             (0..3).for_each(|c| p[c] = (p[c] as f32 + d[c]).round().clamp(0.0, 255.0) as u8);
             p[3] = 255;

@@ -20,15 +20,17 @@ use super::RasterBackend;
 /// Depth of "nothing drawn yet" (finite: WGSL has no infinity literal).
 const FAR: f32 = 3.0e38;
 
-/// A zeroed-or-not output like `like`'s client and device.
-fn output(like: &CubeTensor, shape: Vec<usize>, dtype: DType) -> CubeTensor {
-    empty_device_dtype(like.client.clone(), like.device.clone(), Shape::from(shape), dtype)
+/// An uninitialised output of `shape` and `dtype` on `like`'s device, and
+/// the launch geometry for `threads` threads (one per output pixel).
+fn output(like: &CubeTensor, shape: Vec<usize>, dtype: DType, threads: usize) -> (CubeTensor, CubeCount, CubeDim) {
+    let out = empty_device_dtype(like.client.clone(), like.device.clone(), Shape::from(shape), dtype);
+    let dim = CubeDim::new(&like.client, threads);
+    (out, calculate_cube_count_elemwise(&like.client, threads, dim), dim)
 }
 
-/// Launch geometry for `n` threads.
-fn grid(t: &CubeTensor, n: usize) -> (CubeCount, CubeDim) {
-    let dim = CubeDim::new(&t.client, n);
-    (calculate_cube_count_elemwise(&t.client, n, dim), dim)
+/// The storage types of a float and an int tensor, for `#[define(F, I)]`.
+fn dtypes(float: &CubeTensor, int: &CubeTensor) -> [ElemType; 2] {
+    [dtype_to_storage_type(float.dtype), dtype_to_storage_type(int.dtype)]
 }
 
 /// A face's three projected corners: pixel x, pixel y, depth.
@@ -292,9 +294,8 @@ fn soft_kernel<F: Float, I: Int>(
 impl RasterBackend for CubeBackend {
     fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
         let (p, f) = (into_contiguous(p), into_contiguous(f));
-        let out = output(&f, vec![h, w], f.dtype);
-        let (count, dim) = grid(&p, h * w);
-        let dtypes = [dtype_to_storage_type(p.dtype), dtype_to_storage_type(f.dtype)];
+        let (out, count, dim) = output(&f, vec![h, w], f.dtype, h * w);
+        let dtypes = dtypes(&p, &f);
         raster_kernel::launch(
             &out.client,
             count,
@@ -312,9 +313,8 @@ impl RasterBackend for CubeBackend {
     fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
         let (p, f, ids) = (into_contiguous(p), into_contiguous(f), into_contiguous(ids));
         let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
-        let out = output(&p, vec![h, w, 3], p.dtype);
-        let (count, dim) = grid(&p, h * w);
-        let dtypes = [dtype_to_storage_type(p.dtype), dtype_to_storage_type(f.dtype)];
+        let (out, count, dim) = output(&p, vec![h, w, 3], p.dtype, h * w);
+        let dtypes = dtypes(&p, &f);
         bary_kernel::launch(
             &out.client,
             count,
@@ -333,9 +333,8 @@ impl RasterBackend for CubeBackend {
         let (a, b, af, ids) = (into_contiguous(a), into_contiguous(b), into_contiguous(af), into_contiguous(ids));
         let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
         let c = a.meta.shape()[1];
-        let out = output(&a, vec![h, w, c], a.dtype);
-        let (count, dim) = grid(&a, h * w);
-        let dtypes = [dtype_to_storage_type(a.dtype), dtype_to_storage_type(af.dtype)];
+        let (out, count, dim) = output(&a, vec![h, w, c], a.dtype, h * w);
+        let dtypes = dtypes(&a, &af);
         interpolate_kernel::launch(
             &out.client,
             count,
@@ -357,8 +356,7 @@ impl RasterBackend for CubeBackend {
         let mut shape = uv.meta.shape().to_vec();
         *shape.last_mut().expect("uv has a last axis") = ts[2];
         let n: usize = shape.iter().product::<usize>() / ts[2];
-        let out = output(&t, shape, t.dtype);
-        let (count, dim) = grid(&t, n);
+        let (out, count, dim) = output(&t, shape, t.dtype, n);
         let dtype = dtype_to_storage_type(t.dtype);
         texture_kernel::launch(
             &out.client,
@@ -377,9 +375,8 @@ impl RasterBackend for CubeBackend {
 
     fn raster_soft_silhouette(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize, sigma: f32) -> FloatTensor<Self> {
         let (p, f) = (into_contiguous(p), into_contiguous(f));
-        let out = output(&p, vec![h, w], p.dtype);
-        let (count, dim) = grid(&p, h * w);
-        let dtypes = [dtype_to_storage_type(p.dtype), dtype_to_storage_type(f.dtype)];
+        let (out, count, dim) = output(&p, vec![h, w], p.dtype, h * w);
+        let dtypes = dtypes(&p, &f);
         soft_kernel::launch(
             &out.client,
             count,
