@@ -41,7 +41,20 @@ enum Command {
     Bench(bench::BenchCommand),
 }
 
+/// Keeps freed memory in the process for reuse: by default glibc hands
+/// large buffers (every image-sized tensor) back to the kernel on free and
+/// pays page faults to zero fresh pages for the next one.
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only changes allocator thresholds; called before any threads start.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
+    }
+}
+
 fn main() -> ExitCode {
+    keep_freed_memory();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Templates(cmd) => templates_cmd::run(cmd),

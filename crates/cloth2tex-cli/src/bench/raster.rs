@@ -69,7 +69,13 @@ pub fn run(runs: usize) -> Result<Figures> {
     let uv_flat: Vec<f32> = mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
     let uvs = Tensor::<2>::from_data(TensorData::new(uv_flat, [mesh.uvs.len(), 2]), &device);
     let uv_faces = int_tensor(&mesh.face_uvs, &device);
-    let photo = Tensor::<3>::ones([512, 512, 3], &device) * 0.3;
+    // The upstream gradient: d(sum(colour * g)) / d(colour) = g, a fixed
+    // +-1 pattern on the covered pixels and 0 on the background (as under a
+    // masked photometric loss), so the figure is the ops' own cost and not
+    // that of a loss's elementwise tensor ops.
+    let coverage = rasterize(cam512.project_tensor(positions(mesh, &device)), faces.clone(), 512, 512).mask;
+    let signs: Vec<f32> = (0..512 * 512 * 3).map(|i| if (i / 3 + i % 3) % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let upstream = Tensor::<3>::from_data(TensorData::new(signs, [512, 512, 3]), &device) * coverage.unsqueeze_dim::<3>(2);
     rows.push((
         "raster_texture_512_fwd_bwd_ms",
         median_ms(runs, || {
@@ -77,8 +83,7 @@ pub fn run(runs: usize) -> Result<Figures> {
             let tex = (Tensor::<3>::ones([512, 512, 3], &device) * 0.7).require_grad();
             let r = rasterize(cam512.project_tensor(world.clone()), faces.clone(), 512, 512);
             let uv = interpolate(uvs.clone(), uv_faces.clone(), &r);
-            let colour = texture(tex.clone(), uv) * r.mask.clone().unsqueeze_dim::<3>(2);
-            let grads = (colour - photo.clone()).abs().sum().backward();
+            let grads = (texture(tex.clone(), uv) * upstream.clone()).sum().backward();
             let _ = (world.grad(&grads), tex.grad(&grads));
         }),
     ));

@@ -8,8 +8,7 @@ use burn::backend::autodiff::Autodiff;
 use burn::backend::tensor::{FloatTensor, IntTensor};
 use burn::backend::{AutodiffBackend, Backend, TensorMetadata};
 
-
-use super::host::{faces, float_tensor, floats, ints, points};
+use super::host::{faces, float_tensor, floats, ints, points, HostTensors};
 use super::{kernels, RasterBackend};
 
 /// Registers `grad` for `node` when that parent is tracked.
@@ -22,7 +21,7 @@ fn give<B: Backend>(grads: &mut Gradients, node: Option<&burn::backend::autodiff
 #[derive(Debug)]
 struct BaryBackward;
 
-impl<B: Backend> Backward<B, 1> for BaryBackward {
+impl<B: HostTensors> Backward<B, 1> for BaryBackward {
     type State = (FloatTensor<B>, IntTensor<B>, IntTensor<B>);
 
     fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
@@ -31,7 +30,7 @@ impl<B: Backend> Backward<B, 1> for BaryBackward {
         let (pos, f, ids) = ops.state;
         give::<B>(grads, node.as_ref().map(|n| &n.id), || {
             let (device, vshape, w) = (pos.device(), pos.shape().to_vec(), ids.shape()[1]);
-            let g = kernels::bary_backward(&points::<B>(pos), &faces::<B>(f), &ints::<B>(ids), w, &floats::<B>(grad).0);
+            let g = kernels::bary_backward(&points::<B>(&pos), &faces::<B>(&f), &ints::<B>(&ids), w, &floats::<B>(&grad).0);
             float_tensor::<B>(g, &vshape, &device)
         });
     }
@@ -40,7 +39,7 @@ impl<B: Backend> Backward<B, 1> for BaryBackward {
 #[derive(Debug)]
 struct InterpolateBackward;
 
-impl<B: Backend> Backward<B, 2> for InterpolateBackward {
+impl<B: HostTensors> Backward<B, 2> for InterpolateBackward {
     type State = (FloatTensor<B>, FloatTensor<B>, IntTensor<B>, IntTensor<B>);
 
     fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
@@ -48,14 +47,14 @@ impl<B: Backend> Backward<B, 2> for InterpolateBackward {
         let grad = grads.consume::<B>(&ops.node);
         let (attr, bary, af, ids) = ops.state;
         let device = attr.device();
-        let (bshape, (a, ashape)) = (bary.shape().to_vec(), floats::<B>(attr));
+        let (bshape, (a, ashape)) = (bary.shape().to_vec(), floats::<B>(&attr));
         let (ga, gb) = kernels::interpolate_backward(
             &a,
             ashape[1],
-            &faces::<B>(af),
-            &ints::<B>(ids),
-            &floats::<B>(bary).0,
-            &floats::<B>(grad).0,
+            &faces::<B>(&af),
+            &ints::<B>(&ids),
+            &floats::<B>(&bary).0,
+            &floats::<B>(&grad).0,
         );
         give::<B>(grads, node_attr.as_ref().map(|n| &n.id), || float_tensor::<B>(ga, &ashape, &device));
         give::<B>(grads, node_bary.as_ref().map(|n| &n.id), || float_tensor::<B>(gb, &bshape, &device));
@@ -65,7 +64,7 @@ impl<B: Backend> Backward<B, 2> for InterpolateBackward {
 #[derive(Debug)]
 struct TextureBackward;
 
-impl<B: Backend> Backward<B, 2> for TextureBackward {
+impl<B: HostTensors> Backward<B, 2> for TextureBackward {
     type State = (FloatTensor<B>, FloatTensor<B>);
 
     fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
@@ -73,8 +72,8 @@ impl<B: Backend> Backward<B, 2> for TextureBackward {
         let grad = grads.consume::<B>(&ops.node);
         let (tex, uv) = ops.state;
         let device = tex.device();
-        let ((t, ts), (u, us)) = (floats::<B>(tex), floats::<B>(uv));
-        let (gt, gu) = kernels::texture_backward(&t, ts[1], ts[0], ts[2], &u, &floats::<B>(grad).0);
+        let ((t, ts), (u, us)) = (floats::<B>(&tex), floats::<B>(&uv));
+        let (gt, gu) = kernels::texture_backward(&t, ts[1], ts[0], ts[2], &u, &floats::<B>(&grad).0);
         give::<B>(grads, node_tex.as_ref().map(|n| &n.id), || float_tensor::<B>(gt, &ts, &device));
         give::<B>(grads, node_uv.as_ref().map(|n| &n.id), || float_tensor::<B>(gu, &us, &device));
     }
@@ -83,7 +82,7 @@ impl<B: Backend> Backward<B, 2> for TextureBackward {
 #[derive(Debug)]
 struct SilhouetteBackward;
 
-impl<B: Backend> Backward<B, 1> for SilhouetteBackward {
+impl<B: HostTensors> Backward<B, 1> for SilhouetteBackward {
     /// Positions, faces, height, width, sigma and the forward output.
     type State = (FloatTensor<B>, IntTensor<B>, usize, usize, f32, FloatTensor<B>);
 
@@ -94,20 +93,20 @@ impl<B: Backend> Backward<B, 1> for SilhouetteBackward {
         give::<B>(grads, node.as_ref().map(|n| &n.id), || {
             let (device, vshape) = (pos.device(), pos.shape().to_vec());
             let g = kernels::soft_silhouette_backward(
-                &points::<B>(pos),
-                &faces::<B>(f),
+                &points::<B>(&pos),
+                &faces::<B>(&f),
                 h,
                 w,
                 sigma,
-                &floats::<B>(alpha).0,
-                &floats::<B>(grad).0,
+                &floats::<B>(&alpha).0,
+                &floats::<B>(&grad).0,
             );
             float_tensor::<B>(g, &vshape, &device)
         });
     }
 }
 
-impl<B: RasterBackend, C: CheckpointStrategy> RasterBackend for Autodiff<B, C> {
+impl<B: RasterBackend + HostTensors, C: CheckpointStrategy> RasterBackend for Autodiff<B, C> {
     fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
         B::raster_faces(Self::inner(p), f, h, w)
     }

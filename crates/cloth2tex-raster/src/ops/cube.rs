@@ -15,7 +15,7 @@ use burn_cubecl::CubeBackend;
 use cubecl::{calculate_cube_count_elemwise, prelude::*};
 
 use super::kernels::{soft_cutoff, BACKGROUND};
-use super::RasterBackend;
+use super::{HostTensors, RasterBackend};
 
 /// Depth of "nothing drawn yet" (finite: WGSL has no infinity literal).
 const FAR: f32 = 3.0e38;
@@ -290,6 +290,9 @@ fn soft_kernel<F: Float, I: Int>(
     }
     out[i] = F::new(1.0) - F::exp(log_open);
 }
+
+/// GPU tensors are copied to the host for the backward passes.
+impl HostTensors for CubeBackend {}
 
 impl RasterBackend for CubeBackend {
     fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {

@@ -15,18 +15,28 @@ fn cross(u: Vec2, v: Vec2) -> f32 {
     u.perp_dot(v)
 }
 
-/// Runs `body(item, accumulator)` for items `0..n` split into a few
-/// parallel chunks, each summing into its own zeroed buffer of `len` floats,
-/// and returns the total (scatter-adds without locks).
-fn par_accumulate(n: usize, len: usize, body: impl Fn(usize, &mut [f32]) + Sync) -> Vec<f32> {
+/// Splits items `0..n` into one contiguous run per thread. Each run gets a
+/// zeroed accumulator of `len` floats and its part of `out` (the same number
+/// of floats per item, possibly none); `body(item, accumulator, slot)` runs
+/// for each item, and the accumulators' sum is returned (scatter-adds
+/// without locks, per-item outputs in the same pass).
+fn par_scatter(n: usize, len: usize, out: &mut [f32], body: impl Fn(usize, &mut [f32], &mut [f32]) + Sync) -> Vec<f32> {
+    let stride = out.len() / n.max(1);
     let parts = rayon::current_num_threads().max(1);
     let chunk = n.div_ceil(parts).max(1);
-    (0..parts)
-        .into_par_iter()
-        .map(|p| {
+    let mut runs = Vec::with_capacity(parts);
+    let mut rest = out;
+    for p in 0..parts {
+        let items = ((p + 1) * chunk).min(n).saturating_sub(p * chunk);
+        let (run, tail) = rest.split_at_mut(items * stride);
+        runs.push((p * chunk, items, run));
+        rest = tail;
+    }
+    runs.into_par_iter()
+        .map(|(first, items, run)| {
             let mut acc = vec![0f32; len];
-            for i in p * chunk..((p + 1) * chunk).min(n) {
-                body(i, &mut acc);
+            for j in 0..items {
+                body(first + j, &mut acc, &mut run[j * stride..(j + 1) * stride]);
             }
             acc
         })
@@ -40,13 +50,39 @@ fn par_accumulate(n: usize, len: usize, body: impl Fn(usize, &mut [f32]) + Sync)
 }
 
 /// Fills `out` (items of `stride` floats) in parallel blocks: `body(item, slot)`.
+#[inline(always)]
 fn par_items(out: &mut [f32], stride: usize, body: impl Fn(usize, &mut [f32]) + Sync) {
     const BLOCK: usize = 2048;
     out.par_chunks_mut(BLOCK * stride).enumerate().for_each(|(b, block)| {
-        for (j, slot) in block.chunks_mut(stride).enumerate() {
+        for (j, slot) in block.chunks_exact_mut(stride).enumerate() {
             body(b * BLOCK + j, slot);
         }
     });
+}
+
+/// The channel count of a kernel instance: `C` when it is fixed at compile
+/// time (the per-channel loops then unroll), else the run-time `c` (`C` = 0).
+#[inline(always)]
+fn width<const C: usize>(c: usize) -> usize {
+    if C == 0 {
+        c
+    } else {
+        C
+    }
+}
+
+/// Calls `$f::<C>(args)` with `C` the channel count `$c` when it is 1 to 4,
+/// else `$f::<0>(args)` (the count read at run time).
+macro_rules! by_channels {
+    ($c:expr, $f:ident($($arg:expr),*)) => {
+        match $c {
+            1 => $f::<1>($($arg),*),
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            _ => $f::<0>($($arg),*),
+        }
+    };
 }
 
 /// Rows per band when work is split across threads by image rows.
@@ -88,21 +124,29 @@ pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec
                 let y0 = ((lo.y - 0.5).ceil().max(0.0) as i64).max(row0 as i64);
                 let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
                 let y1 = ((hi.y - 0.5).floor() as i64).min((row0 + rows) as i64 - 1);
+                if x0 > x1 || y0 > y1 {
+                    continue;
+                }
+                // The barycentrics are affine in the pixel centre: w_k = e_k . (x, y, 1).
+                let inv = 1.0 / area;
+                let e0 = Vec3::new(b.y - c.y, c.x - b.x, b.x * c.y - b.y * c.x) * inv;
+                let e1 = Vec3::new(c.y - a.y, a.x - c.x, c.x * a.y - c.y * a.x) * inv;
                 for y in y0..=y1 {
-                    for x in x0..=x1 {
-                        let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                        let w0 = cross(b.truncate() - q, c.truncate() - q) / area;
-                        let w1 = cross(c.truncate() - q, a.truncate() - q) / area;
+                    let q0 = Vec3::new(x0 as f32 + 0.5, y as f32 + 0.5, 1.0);
+                    let (mut w0, mut w1) = (e0.dot(q0), e1.dot(q0));
+                    let row = &mut face[(y as usize - row0) * w..][..w];
+                    let zrow = &mut depth[(y as usize - row0) * w..][..w];
+                    for x in x0 as usize..=x1 as usize {
                         let w2 = 1.0 - w0 - w1;
-                        if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                            continue;
+                        if w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0 {
+                            let z = w0 * a.z + w1 * b.z + w2 * c.z;
+                            if z < zrow[x] {
+                                zrow[x] = z;
+                                row[x] = f as i64;
+                            }
                         }
-                        let z = w0 * a.z + w1 * b.z + w2 * c.z;
-                        let i = (y as usize - row0) * w + x as usize;
-                        if z < depth[i] {
-                            depth[i] = z;
-                            face[i] = f as i64;
-                        }
+                        w0 += e0.x;
+                        w1 += e1.x;
                     }
                 }
             }
@@ -147,7 +191,7 @@ pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usiz
     // d cross(u, v) / du = (v.y, -v.x); / dv = (-u.y, u.x).
     let du = |v: Vec2| Vec2::new(v.y, -v.x);
     let dv = |u: Vec2| Vec2::new(-u.y, u.x);
-    par_accumulate(face_ids.len(), pix.len() * 3, |i, out| {
+    par_scatter(face_ids.len(), pix.len() * 3, &mut [], |i, out, _| {
         let f = face_ids[i];
         let g = [grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]];
         if f < 0 || g == [0.0; 3] {
@@ -173,21 +217,26 @@ pub fn bary_backward(pix: &[Vec3], faces: &[[u32; 3]], face_ids: &[i64], w: usiz
     })
 }
 
-/// The (barycentric weight, attribute offset) of each corner of pixel `i`'s
-/// face, or `None` on background.
-fn corner_taps(i: usize, c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Option<[(f32, usize); 3]> {
-    let f = face_ids[i];
-    let t = attr_faces[usize::try_from(f).ok()?];
-    Some(std::array::from_fn(|k| (bary[3 * i + k], t[k] as usize * c)))
+/// The attribute corners of pixel `i`'s face, or `None` on background.
+#[inline(always)]
+fn corner_rows(f: i64, attr_faces: &[[u32; 3]]) -> Option<[u32; 3]> {
+    usize::try_from(f).ok().map(|f| attr_faces[f])
 }
 
 /// Per-pixel attributes: `attr` is `[A, C]`, `attr_faces` indexes it per face corner.
 pub fn interpolate_forward(attr: &[f32], c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Vec<f32> {
-    let mut out = vec![0f32; face_ids.len() * c];
-    par_items(&mut out, c, |i, px| {
-        for (b, base) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten() {
+    by_channels!(c, interpolate_fwd(attr, c, attr_faces, face_ids, bary))
+}
+
+fn interpolate_fwd<const C: usize>(attr: &[f32], c: usize, attr_faces: &[[u32; 3]], face_ids: &[i64], bary: &[f32]) -> Vec<f32> {
+    let mut out = vec![0f32; face_ids.len() * width::<C>(c)];
+    par_items(&mut out, width::<C>(c), |i, px| {
+        let c = width::<C>(c);
+        let Some(t) = corner_rows(face_ids[i], attr_faces) else { return };
+        for k in 0..3 {
+            let (b, a) = (bary[3 * i + k], &attr[t[k] as usize * c..][..c]);
             for ch in 0..c {
-                px[ch] += b * attr[base + ch];
+                px[ch] += b * a[ch];
             }
         }
     });
@@ -203,17 +252,31 @@ pub fn interpolate_backward(
     bary: &[f32],
     grad: &[f32],
 ) -> (Vec<f32>, Vec<f32>) {
-    let g_attr = par_accumulate(face_ids.len(), attr.len(), |i, g_attr| {
-        for (b, base) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten() {
-            for ch in 0..c {
-                g_attr[base + ch] += b * grad[i * c + ch];
-            }
-        }
-    });
+    by_channels!(c, interpolate_bwd(attr, c, attr_faces, face_ids, bary, grad))
+}
+
+fn interpolate_bwd<const C: usize>(
+    attr: &[f32],
+    c: usize,
+    attr_faces: &[[u32; 3]],
+    face_ids: &[i64],
+    bary: &[f32],
+    grad: &[f32],
+) -> (Vec<f32>, Vec<f32>) {
     let mut g_bary = vec![0f32; bary.len()];
-    par_items(&mut g_bary, 3, |i, gb| {
-        for (k, (_, base)) in corner_taps(i, c, attr_faces, face_ids, bary).into_iter().flatten().enumerate() {
-            gb[k] = (0..c).map(|ch| attr[base + ch] * grad[i * c + ch]).sum();
+    let g_attr = par_scatter(face_ids.len(), attr.len(), &mut g_bary, |i, g_attr, gb| {
+        let c = width::<C>(c);
+        let Some(t) = corner_rows(face_ids[i], attr_faces) else { return };
+        let g = &grad[i * c..][..c];
+        for k in 0..3 {
+            let (b, base) = (bary[3 * i + k], t[k] as usize * c);
+            let (a, ga) = (&attr[base..][..c], &mut g_attr[base..][..c]);
+            let mut dot = 0.0;
+            for ch in 0..c {
+                ga[ch] += b * g[ch];
+                dot += a[ch] * g[ch];
+            }
+            gb[k] = dot;
         }
     });
     (g_attr, g_bary)
@@ -234,7 +297,7 @@ pub struct Bilinear {
 
 impl Bilinear {
     /// The lookup at `uv` in a `tw` x `th` texture.
-    #[inline]
+    #[inline(always)]
     pub fn at(uv: Vec2, tw: usize, th: usize) -> Self {
         #[inline(always)]
         fn axis(t: f32, n: usize, scale: f32) -> (usize, usize, f32, f32) {
@@ -258,6 +321,7 @@ impl Bilinear {
     }
 
     /// Weights of the four texels.
+    #[inline(always)]
     pub fn weights(&self) -> [f32; 4] {
         let Vec2 { x: fx, y: fy } = self.frac;
         [(1.0 - fx) * (1.0 - fy), fx * (1.0 - fy), (1.0 - fx) * fy, fx * fy]
@@ -266,12 +330,18 @@ impl Bilinear {
 
 /// Bilinear sampling of `tex` (`[th, tw, c]`) at `uv` (`[n, 2]`) -> `[n, c]`.
 pub fn texture_forward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) -> Vec<f32> {
-    let mut out = vec![0f32; uv.len() / 2 * c];
-    par_items(&mut out, c, |i, px| {
+    by_channels!(c, texture_fwd(tex, tw, th, c, uv))
+}
+
+fn texture_fwd<const C: usize>(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) -> Vec<f32> {
+    let mut out = vec![0f32; uv.len() / 2 * width::<C>(c)];
+    par_items(&mut out, width::<C>(c), |i, px| {
+        let c = width::<C>(c);
         let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
         for (&t, wgt) in s.texels.iter().zip(s.weights()) {
-            for (o, v) in px.iter_mut().zip(&tex[t * c..t * c + c]) {
-                *o += wgt * v;
+            let texel = &tex[t * c..][..c];
+            for ch in 0..c {
+                px[ch] += wgt * texel[ch];
             }
         }
     });
@@ -281,34 +351,30 @@ pub fn texture_forward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) 
 /// Gradients of `texture_forward` for the texture and the UVs. Pixels with
 /// a zero output gradient (background under a mask) are skipped.
 pub fn texture_backward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32], grad: &[f32]) -> (Vec<f32>, Vec<f32>) {
-    let n = uv.len() / 2;
-    let silent = |i: usize| grad[i * c..(i + 1) * c].iter().all(|&g| g == 0.0);
-    let g_tex = par_accumulate(n, tex.len(), |i, g_tex| {
-        if silent(i) {
+    by_channels!(c, texture_bwd(tex, tw, th, c, uv, grad))
+}
+
+fn texture_bwd<const C: usize>(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32], grad: &[f32]) -> (Vec<f32>, Vec<f32>) {
+    let mut g_uv = vec![0f32; uv.len()];
+    let g_tex = par_scatter(uv.len() / 2, tex.len(), &mut g_uv, |i, g_tex, gu| {
+        let c = width::<C>(c);
+        let g = &grad[i * c..][..c];
+        if g.iter().all(|&v| v == 0.0) {
             return;
         }
         let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
-        let g = &grad[i * c..(i + 1) * c];
         for (&t, wgt) in s.texels.iter().zip(s.weights()) {
-            for (o, v) in g_tex[t * c..t * c + c].iter_mut().zip(g) {
-                *o += wgt * v;
+            let gt = &mut g_tex[t * c..][..c];
+            for ch in 0..c {
+                gt[ch] += wgt * g[ch];
             }
         }
-    });
-    let mut g_uv = vec![0f32; uv.len()];
-    par_items(&mut g_uv, 2, |i, gu| {
-        if silent(i) {
-            return;
-        }
-        let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
-        let [t00, t10, t01, t11] = s.texels;
+        let [t00, t10, t01, t11] = s.texels.map(|t| &tex[t * c..][..c]);
         let Vec2 { x: fx, y: fy } = s.frac;
         let (mut du, mut dv) = (0.0, 0.0);
         for ch in 0..c {
-            let g = grad[i * c + ch];
-            let v = |t: usize| tex[t * c + ch];
-            du += g * ((1.0 - fy) * (v(t10) - v(t00)) + fy * (v(t11) - v(t01)));
-            dv += g * ((1.0 - fx) * (v(t01) - v(t00)) + fx * (v(t11) - v(t10)));
+            du += g[ch] * ((1.0 - fy) * (t10[ch] - t00[ch]) + fy * (t11[ch] - t01[ch]));
+            dv += g[ch] * ((1.0 - fx) * (t01[ch] - t00[ch]) + fx * (t11[ch] - t10[ch]));
         }
         gu[0] = du * s.dfrac.x;
         gu[1] = dv * s.dfrac.y;
@@ -323,8 +389,8 @@ pub fn soft_cutoff(sigma: f32) -> f32 {
     (sigma * (1.0f32 / 1e-4 - 1.0).ln()).sqrt()
 }
 
-/// The smallest `1 - D` used, so that logs and divisions stay finite.
-const MIN_OPEN: f32 = 1e-6;
+/// The smallest `1 - D` used, so that logs stay finite.
+pub const MIN_OPEN: f32 = 1e-6;
 
 /// A projected triangle prepared for distance queries.
 struct SoftFace {
@@ -358,8 +424,65 @@ impl SoftFace {
     }
 }
 
-fn sigmoid(x: f32) -> f32 {
-    1.0 / (1.0 + (-x).exp())
+/// `D = sigmoid(x)` and `ln(max(1 - D, MIN_OPEN))` tabulated over the `x`
+/// the soft silhouette meets (from the cut-off, about -9.2, to where
+/// `1 - D` reaches `MIN_OPEN`, about 13.8) and read with linear
+/// interpolation (error below 1e-6): `exp` and `ln` were a fifth of a fit.
+/// Computed in f64, so `1 - D` stays accurate where D is close to 1.
+pub struct SigmoidTable {
+    prob: Vec<f32>,
+    log_open: Vec<f32>,
+    /// `ln(MIN_OPEN)`.
+    floor: f32,
+}
+
+impl SigmoidTable {
+    const LO: f32 = -10.0;
+    const HI: f32 = 14.0;
+    /// Table entries per unit of `x`.
+    const DENSITY: f32 = 256.0;
+    /// `ln(1 / MIN_OPEN - 1)`: from here on `1 - D` is clamped at
+    /// `MIN_OPEN` (and the coverage has no gradient).
+    pub const CLAMPED: f32 = 13.815_509;
+
+    /// The shared table.
+    pub fn get() -> &'static SigmoidTable {
+        static TABLE: std::sync::OnceLock<SigmoidTable> = std::sync::OnceLock::new();
+        TABLE.get_or_init(|| {
+            let n = ((Self::HI - Self::LO) * Self::DENSITY) as usize + 1;
+            let xs = (0..n).map(|i| Self::LO as f64 + i as f64 / Self::DENSITY as f64);
+            let (prob, log_open) = xs
+                .map(|x| {
+                    let prob = 1.0 / (1.0 + (-x).exp());
+                    // ln(1 - sigmoid(x)) = -ln(1 + e^x), without forming 1 - D.
+                    let log_open = -(x.max(0.0) + (-x.abs()).exp().ln_1p());
+                    (prob as f32, log_open as f32)
+                })
+                .unzip();
+            SigmoidTable { prob, log_open, floor: MIN_OPEN.ln() }
+        })
+    }
+
+    #[inline(always)]
+    fn read(table: &[f32], x: f32) -> f32 {
+        let t = (x.clamp(Self::LO, Self::HI) - Self::LO) * Self::DENSITY;
+        let i = (t as usize).min(table.len() - 2);
+        let f = t - i as f32;
+        table[i] + f * (table[i + 1] - table[i])
+    }
+
+    /// `sigmoid(x)`.
+    #[inline(always)]
+    pub fn prob(&self, x: f32) -> f32 {
+        Self::read(&self.prob, x)
+    }
+
+    /// `ln(max(1 - sigmoid(x), MIN_OPEN))` (the table holds the smooth
+    /// `ln(1 - sigmoid(x))`; the clamp comes after the interpolation).
+    #[inline(always)]
+    pub fn log_open(&self, x: f32) -> f32 {
+        Self::read(&self.log_open, x).max(self.floor)
+    }
 }
 
 /// Pixel box `[x0, x1] x [y0, y1]` within `r` of a triangle, clipped to the image.
@@ -436,6 +559,7 @@ fn saturation_radius(sigma: f32) -> usize {
 
 fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32, skip: &[bool]) -> Vec<f32> {
     let chunk = faces.len().div_ceil(rayon::current_num_threads().max(1) * 4).max(1);
+    let table = SigmoidTable::get();
     let log_open = faces
         .par_chunks(chunk)
         .fold(
@@ -443,7 +567,7 @@ fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: 
             |mut acc, part| {
                 for t in part {
                     for_near_pixels(corners(pix, *t), sigma, (h, w), skip, |i, sd, _, _| {
-                        acc[i] += (1.0 - sigmoid(sd / sigma)).max(MIN_OPEN).ln();
+                        acc[i] += table.log_open(sd / sigma);
                     });
                 }
                 acc
@@ -492,19 +616,19 @@ pub fn soft_silhouette_backward(
 ) -> Vec<f32> {
     // Saturated pixels (alpha exactly 1) and pixels without gradient add nothing.
     let silent: Vec<bool> = alpha.iter().zip(grad).map(|(&a, &g)| a >= 1.0 || g == 0.0).collect();
+    let table = SigmoidTable::get();
     let per_face: Vec<[Vec2; 3]> = faces
         .par_iter()
         .map(|t| {
             let tri = corners(pix, *t);
             let mut g = [Vec2::ZERO; 3];
             for_near_pixels(tri, sigma, (h, w), &silent, |i, sd, k, s| {
-                let d = sigmoid(sd / sigma);
-                let open = 1.0 - d;
-                if open < MIN_OPEN {
+                let x = sd / sigma;
+                if x >= SigmoidTable::CLAMPED {
                     return;
                 }
                 // dA/dD = prod of the others = (1 - A) / (1 - D); dD/d(sd) = D (1 - D) / sigma.
-                let dsd = grad[i] * (1.0 - alpha[i]) / open * d * open / sigma;
+                let dsd = grad[i] * (1.0 - alpha[i]) * table.prob(x) / sigma;
                 // sd = sign * |q - c|^2 with c on edge k at s: d|q-c|^2/dp0 = -2 (q-c)(1-s), /dp1 = -2 (q-c) s.
                 let q = centre(i, w);
                 let (p0, p1) = (tri[k], tri[(k + 1) % 3]);

@@ -13,6 +13,7 @@ pub mod kernels;
 use burn::backend::tensor::{FloatTensor, IntTensor};
 use burn::backend::{backend_extension, Backend, Flex, NdArray, TensorMetadata};
 
+pub(crate) use host::HostTensors;
 use host::{faces, float_tensor, floats, ints, points};
 
 /// Rasterisation primitives. Positions are `[V, 3]` (pixel x, pixel y, depth);
@@ -46,44 +47,43 @@ pub trait RasterBackend: Backend {
 pub(crate) mod cpu {
     use super::*;
 
-    pub fn raster_faces<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> IntTensor<B> {
+    pub fn raster_faces<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> IntTensor<B> {
         let device = positions.device();
-        let (face, _) = kernels::raster_hard(&points::<B>(positions), &faces::<B>(f), h, w);
+        let (face, _) = kernels::raster_hard(&points::<B>(&positions), &faces::<B>(&f), h, w);
         B::int_from_data(burn::tensor::TensorData::new(face, [h, w]), &device)
     }
 
-    pub fn raster_bary<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
+    pub fn raster_bary<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
         let device = positions.device();
         let shape = ids.shape().to_vec();
-        let out = kernels::bary_forward(&points::<B>(positions), &faces::<B>(f), &ints::<B>(ids), shape[1]);
+        let out = kernels::bary_forward(&points::<B>(&positions), &faces::<B>(&f), &ints::<B>(&ids), shape[1]);
         float_tensor::<B>(out, &[shape[0], shape[1], 3], &device)
     }
 
-    pub fn interpolate<B: Backend>(attr: FloatTensor<B>, bary: FloatTensor<B>, af: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
+    pub fn interpolate<B: HostTensors>(attr: FloatTensor<B>, bary: FloatTensor<B>, af: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
         let device = attr.device();
         let shape = ids.shape().to_vec();
-        let (a, ashape) = floats::<B>(attr);
+        let (a, ashape) = floats::<B>(&attr);
         let c = ashape[1];
-        let out = kernels::interpolate_forward(&a, c, &faces::<B>(af), &ints::<B>(ids), &floats::<B>(bary).0);
+        let out = kernels::interpolate_forward(&a, c, &faces::<B>(&af), &ints::<B>(&ids), &floats::<B>(&bary).0);
         float_tensor::<B>(out, &[shape[0], shape[1], c], &device)
     }
 
-    pub fn texture<B: Backend>(tex: FloatTensor<B>, uv: FloatTensor<B>) -> FloatTensor<B> {
+    pub fn texture<B: HostTensors>(tex: FloatTensor<B>, uv: FloatTensor<B>) -> FloatTensor<B> {
         let device = tex.device();
-        let (t, ts) = floats::<B>(tex);
-        let (u, mut us) = floats::<B>(uv);
+        let (t, ts) = floats::<B>(&tex);
+        let (u, mut us) = floats::<B>(&uv);
         let out = kernels::texture_forward(&t, ts[1], ts[0], ts[2], &u);
         *us.last_mut().expect("uv has a last axis") = ts[2];
         float_tensor::<B>(out, &us, &device)
     }
 
-    pub fn soft_silhouette<B: Backend>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize, sigma: f32) -> FloatTensor<B> {
+    pub fn soft_silhouette<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize, sigma: f32) -> FloatTensor<B> {
         let device = positions.device();
-        let out = kernels::soft_silhouette_forward(&points::<B>(positions), &faces::<B>(f), h, w, sigma);
+        let out = kernels::soft_silhouette_forward(&points::<B>(&positions), &faces::<B>(&f), h, w, sigma);
         float_tensor::<B>(out, &[h, w], &device)
     }
 }
-
 macro_rules! cpu_backend {
     ($backend:ty) => {
         impl RasterBackend for $backend {
