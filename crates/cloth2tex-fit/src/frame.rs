@@ -2,15 +2,15 @@
 //! resampled so its longer side has the working size. Fitting happens in
 //! this frame, so a small garment in a large photo still fills the pixels.
 
-use cloth2tex_mesh::Panel;
-use cloth2tex_raster::OrthoCamera;
+use cloth2tex_mesh::{Mesh, Panel};
+use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::Vec2;
 use image::{GrayImage, Luma};
 
 use crate::scaling::mask_box;
 
 /// Maps between a photo's pixels and its working frame.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorkFrame {
     /// Photo pixel at the frame's top-left corner.
     pub origin: Vec2,
@@ -24,12 +24,36 @@ impl WorkFrame {
     /// The frame around `mask`'s garment, `margin` (a fraction of its longer
     /// side) on each side, with the longer side resampled to `longer` pixels.
     pub fn around(mask: &GrayImage, longer: u32, margin: f32) -> Self {
-        let (x0, y0, x1, y1) = mask_box(mask);
+        Self::around_box(mask_box(mask), longer, margin)
+    }
+
+    /// The frame around the photo box `(x0, y0, x1, y1)`, as [`Self::around`].
+    fn around_box((x0, y0, x1, y1): (f32, f32, f32, f32), longer: u32, margin: f32) -> Self {
         let pad = margin * (x1 - x0).max(y1 - y0);
         let (w, h) = (x1 - x0 + 2.0 * pad, y1 - y0 + 2.0 * pad);
         let step = w.max(h) / longer as f32;
         let size = (((w / step).round() as u32).max(8), ((h / step).round() as u32).max(8));
         WorkFrame { origin: Vec2::new(x0 - pad, y0 - pad), step, size }
+    }
+
+    /// This frame, or a larger one (same working size) that also holds
+    /// `mesh` as the working camera `cam` sees it, with `margin` around the
+    /// garment's and the mesh's boxes together.
+    pub fn holding(&self, mesh: &Mesh, cam: &OrthoCamera, margin: f32) -> Self {
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for p in &mesh.positions {
+            let q = cam.project(*p).truncate();
+            (lo, hi) = (lo.min(q), hi.max(q));
+        }
+        let size = Vec2::new(self.size.0 as f32, self.size.1 as f32);
+        if !(lo.is_finite() && hi.is_finite()) || (lo.cmpge(Vec2::ZERO).all() && hi.cmple(size).all()) {
+            return *self;
+        }
+        // The current frame's box minus its margin is the garment's box.
+        let pad = margin / (1.0 + 2.0 * margin) * size.max_element();
+        let (glo, ghi) = (Vec2::splat(pad), size - Vec2::splat(pad));
+        let (lo, hi) = (self.origin + lo.min(glo) * self.step, self.origin + hi.max(ghi) * self.step);
+        Self::around_box((lo.x, lo.y, hi.x, hi.y), self.size.0.max(self.size.1), margin)
     }
 
     /// A photo point in working pixels.
@@ -61,12 +85,6 @@ impl WorkFrame {
         let centre = self.origin + Vec2::new(self.size.0 as f32, self.size.1 as f32) * 0.5 * self.step;
         let shift = centre - Vec2::new(width as f32, height as f32) * 0.5;
         let sx = if cam.view == Panel::Front { 1.0 } else { -1.0 };
-        OrthoCamera {
-            view: cam.view,
-            centre: Vec2::new(cam.centre.x - sx * shift.x / scale, cam.centre.y + shift.y / scale),
-            scale,
-            width,
-            height,
-        }
+        OrthoCamera { view: cam.view, centre: Vec2::new(cam.centre.x - sx * shift.x / scale, cam.centre.y + shift.y / scale), scale, width, height }
     }
 }

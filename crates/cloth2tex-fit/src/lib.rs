@@ -259,14 +259,8 @@ impl Fitter {
         // template shared by both views (garments differ in proportions).
         let t0 = Instant::now();
         events(Event::Stage("scaling", ASPECTS.len()));
-        let mut frames = Vec::new();
-        let mut prepared = Vec::new();
         for (view, panel) in views.iter().zip(Panel::BOTH) {
-            let frame = frame::WorkFrame::around(&view.mask, cfg.work_size, 0.06);
-            let mask = frame.mask(&view.mask);
-            let lm_ids = template.landmarks.view(panel);
-            let landmarks: Vec<(u32, Vec2)> =
-                view.landmarks.iter().filter_map(|(label, p)| lm_ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
+            let known = template.landmarks.view(panel);
             if view.landmarks.is_empty() {
                 warn(
                     format!(
@@ -275,30 +269,28 @@ impl Fitter {
                     ),
                     events,
                 );
-            } else if landmarks.is_empty() {
+            } else if !view.landmarks.keys().any(|label| known.contains_key(label)) {
                 warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
             }
-            frames.push(frame);
-            prepared.push((panel, mask, landmarks));
         }
-        let mut best: Option<Scaled> = None;
-        for (i, &aspect) in ASPECTS.iter().enumerate() {
-            let stretched = stretch(template, aspect);
-            let cams: Vec<(OrthoCamera, f32)> =
-                prepared.iter().map(|(panel, mask, lm)| scaling::auto_scale(&stretched.mesh, *panel, mask, lm)).collect();
-            let score = cams.iter().map(|c| c.1).sum::<f32>();
-            if best.as_ref().is_none_or(|b| score > b.0) {
-                best = Some((score, aspect, stretched, cams));
-            }
-            events(Event::Step(i, 2.0 - score));
+        let mut frames: Vec<frame::WorkFrame> = views.iter().map(|v| frame::WorkFrame::around(&v.mask, cfg.work_size, FRAME_MARGIN)).collect();
+        let mut scaled = scale_template(template, &views, &frames, events);
+        // The silhouette term sees only the working frame: where the scaled
+        // template reaches beyond it (an artist's long T-shirt on a cropped
+        // one), widen the frame to hold it and scale again in that frame.
+        let wider: Vec<frame::WorkFrame> =
+            frames.iter().zip(&scaled.cameras).map(|(f, (cam, _))| f.holding(&scaled.template.mesh, cam, FRAME_MARGIN)).collect();
+        if wider != frames {
+            frames = wider;
+            scaled = scale_template(template, &views, &frames, events);
         }
-        let (_, aspect, stretched, cams) = best.expect("at least one aspect");
+        let Scaled { aspect, template: stretched, cameras: cams, prepared, .. } = scaled;
         let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
         let targets: Vec<silhouette::ViewTarget> = prepared
             .into_iter()
             .zip(&cams)
-            .map(|((_, mask, landmarks), (camera, _))| silhouette::ViewTarget { camera: *camera, mask, landmarks })
+            .map(|((mask, landmarks), (camera, _))| silhouette::ViewTarget { camera: *camera, mask, landmarks })
             .collect();
         stages.push(StageReport { name: "scaling", seconds: t0.elapsed().as_secs_f64(), loss: None });
 
@@ -376,8 +368,52 @@ impl Fitter {
     }
 }
 
-/// Total IoU, aspect, stretched template, and camera with IoU per view, of one scaling candidate.
-type Scaled = (f32, f32, Template, Vec<(OrthoCamera, f32)>);
+/// Margin of the working frame around the garment (a fraction of its longer side).
+const FRAME_MARGIN: f32 = 0.06;
+
+/// The outcome of automatic scaling in given working frames.
+struct Scaled {
+    /// Sum of the views' silhouette IoUs.
+    score: f32,
+    /// The template's height-to-width stretch.
+    aspect: f32,
+    /// The stretched template.
+    template: Template,
+    /// Per view, the working camera and its IoU.
+    cameras: Vec<(OrthoCamera, f32)>,
+    /// Per view, the working mask and the landmarks (vertex, working pixel).
+    prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)>,
+}
+
+/// Automatic scaling of `template` to both views in their working `frames`:
+/// every stretch of [`ASPECTS`], the best camera per view for each, the
+/// best stretch for both.
+fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
+    let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
+        .iter()
+        .zip(frames)
+        .zip(Panel::BOTH)
+        .map(|((view, frame), panel)| {
+            let ids = template.landmarks.view(panel);
+            let landmarks = view.landmarks.iter().filter_map(|(label, p)| ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
+            (frame.mask(&view.mask), landmarks)
+        })
+        .collect();
+    let mut best: Option<Scaled> = None;
+    for (i, &aspect) in ASPECTS.iter().enumerate() {
+        let stretched = stretch(template, aspect);
+        let cameras: Vec<(OrthoCamera, f32)> =
+            prepared.iter().zip(Panel::BOTH).map(|((mask, lm), panel)| scaling::auto_scale(&stretched.mesh, panel, mask, lm)).collect();
+        let score = cameras.iter().map(|c| c.1).sum::<f32>();
+        if best.as_ref().is_none_or(|b| score > b.score) {
+            best = Some(Scaled { score, aspect, template: stretched, cameras, prepared: Vec::new() });
+        }
+        events(Event::Step(i, 2.0 - score));
+    }
+    let mut best = best.expect("at least one aspect");
+    best.prepared = prepared;
+    best
+}
 
 /// Height-to-width stretches of the template tried by automatic scaling.
 const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];

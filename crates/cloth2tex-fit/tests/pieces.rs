@@ -55,14 +55,14 @@ fn zero_parameters_keep_the_template_and_cost_nothing() {
     assert!(rest < 0.05, "normal consistency at rest {rest}");
 }
 
+/// A 300 x 200 mask with the garment at x 100..220, y 40..180.
+fn box_mask() -> GrayImage {
+    GrayImage::from_fn(300, 200, |x, y| Luma([if (100..220).contains(&x) && (40..180).contains(&y) { 255 } else { 0 }]))
+}
+
 #[test]
 fn work_frame_and_photo_camera_agree() {
-    let mut mask = GrayImage::new(300, 200);
-    for y in 40..180 {
-        for x in 100..220 {
-            mask.put_pixel(x, y, Luma([255]));
-        }
-    }
+    let mask = box_mask();
     let frame = WorkFrame::around(&mask, 128, 0.1);
     for view in Panel::BOTH {
         let work = OrthoCamera { view, centre: Vec2::new(0.05, -0.2), scale: 180.0, width: frame.size.0, height: frame.size.1 };
@@ -76,6 +76,32 @@ fn work_frame_and_photo_camera_agree() {
     let inside = work_mask.pixels().filter(|p| p[0] > 0).count() as f32;
     let expected = 120.0 * 140.0 / (frame.step * frame.step);
     assert!((inside / expected - 1.0).abs() < 0.05, "{inside} vs {expected}");
+}
+
+#[test]
+fn work_frame_widens_to_hold_a_mesh_that_reaches_beyond_it() {
+    let mask = box_mask();
+    let frame = WorkFrame::around(&mask, 128, 0.1);
+    let work = OrthoCamera { view: Panel::Front, centre: Vec2::ZERO, scale: 100.0, width: frame.size.0, height: frame.size.1 };
+    let square = |half: f32| cloth2tex_mesh::Mesh {
+        positions: vec![Vec3::new(-half, -half, 0.0), Vec3::new(half, -half, 0.0), Vec3::new(half, half, 0.0), Vec3::new(-half, half, 0.0)],
+        ..Default::default()
+    };
+    // Inside the frame: unchanged.
+    assert_eq!(frame.holding(&square(0.2), &work, 0.1), frame);
+    // Reaching beyond it: a larger frame, same working size, that holds the
+    // mesh (seen through the same photo camera) and still holds the garment.
+    let photo = frame.photo_camera(&work, 300, 200);
+    let big = square(0.9);
+    let wide = frame.holding(&big, &work, 0.1);
+    assert_eq!(wide.size.0.max(wide.size.1), frame.size.0.max(frame.size.1));
+    assert!(wide.step > frame.step);
+    for p in &big.positions {
+        let q = wide.to_work(photo.project(*p).truncate());
+        assert!(q.cmpge(Vec2::ZERO).all() && q.x <= wide.size.0 as f32 && q.y <= wide.size.1 as f32, "{q} outside {:?}", wide.size);
+    }
+    let garment = [Vec2::new(100.0, 40.0), Vec2::new(220.0, 180.0)].map(|p| wide.to_work(p));
+    assert!(garment.iter().all(|q| q.cmpge(Vec2::ZERO).all() && q.x <= wide.size.0 as f32 && q.y <= wide.size.1 as f32));
 }
 
 #[test]
