@@ -198,6 +198,12 @@ pub fn fit_with_progress(fitter: &Fitter, template: &Template, front: &View, bac
         }
         Event::Step(_, loss) => {
             if let Some(b) = &bar {
+                // A stage may take more steps than announced (automatic
+                // scaling trying stretches beyond its grid, or again in a
+                // wider frame): the bar grows instead of overflowing.
+                if b.length().is_some_and(|len| b.position() >= len) {
+                    b.inc_length(1);
+                }
                 b.inc(1);
                 b.set_message(format!("loss {loss:.4}"));
             }

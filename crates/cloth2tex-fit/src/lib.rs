@@ -386,8 +386,8 @@ struct Scaled {
 }
 
 /// Automatic scaling of `template` to both views in their working `frames`:
-/// every stretch of [`ASPECTS`], the best camera per view for each, the
-/// best stretch for both.
+/// every stretch of [`ASPECTS`] (and on past an end of it while that end is
+/// the best), the best camera per view for each, the best stretch for both.
 fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
     let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
         .iter()
@@ -400,15 +400,25 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
         })
         .collect();
     let mut best: Option<Scaled> = None;
-    for (i, &aspect) in ASPECTS.iter().enumerate() {
+    let mut tried = 0;
+    let mut try_aspect = |aspect: f32, best: &mut Option<Scaled>| {
         let stretched = stretch(template, aspect);
         let cameras: Vec<(OrthoCamera, f32)> =
             prepared.iter().zip(Panel::BOTH).map(|((mask, lm), panel)| scaling::auto_scale(&stretched.mesh, panel, mask, lm)).collect();
         let score = cameras.iter().map(|c| c.1).sum::<f32>();
         if best.as_ref().is_none_or(|b| score > b.score) {
-            best = Some(Scaled { score, aspect, template: stretched, cameras, prepared: Vec::new() });
+            *best = Some(Scaled { score, aspect, template: stretched, cameras, prepared: Vec::new() });
         }
-        events(Event::Step(i, 2.0 - score));
+        events(Event::Step(tried, 2.0 - score));
+        tried += 1;
+    };
+    ASPECTS.iter().for_each(|&a| try_aspect(a, &mut best));
+    // Beyond the grid while the best stretch is the last one on that side.
+    for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
+        while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
+            edge *= factor;
+            try_aspect(edge, &mut best);
+        }
     }
     let mut best = best.expect("at least one aspect");
     best.prepared = prepared;
