@@ -85,6 +85,12 @@ impl WorkFrame {
         let centre = self.origin + Vec2::new(self.size.0 as f32, self.size.1 as f32) * 0.5 * self.step;
         let shift = centre - Vec2::new(width as f32, height as f32) * 0.5;
         let sx = if cam.view == Panel::Front { 1.0 } else { -1.0 };
-        OrthoCamera { view: cam.view, centre: Vec2::new(cam.centre.x - sx * shift.x / scale, cam.centre.y + shift.y / scale), scale, width, height }
+        OrthoCamera {
+            view: cam.view,
+            centre: Vec2::new(cam.centre.x - sx * shift.x / scale, cam.centre.y + shift.y / scale),
+            scale,
+            width,
+            height,
+        }
     }
 }

@@ -284,7 +284,7 @@ impl Fitter {
             frames = wider;
             scaled = scale_template(template, &views, &frames, events);
         }
-        let Scaled { aspect, template: stretched, cameras: cams, prepared, .. } = scaled;
+        let Scaled { aspect, template: stretched, cameras: cams, prepared } = scaled;
         let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
         let targets: Vec<silhouette::ViewTarget> = prepared
@@ -373,8 +373,6 @@ const FRAME_MARGIN: f32 = 0.06;
 
 /// The outcome of automatic scaling in given working frames.
 struct Scaled {
-    /// Sum of the views' silhouette IoUs.
-    score: f32,
     /// The template's height-to-width stretch.
     aspect: f32,
     /// The stretched template.
@@ -399,15 +397,16 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
             (frame.mask(&view.mask), landmarks)
         })
         .collect();
-    let mut best: Option<Scaled> = None;
+    // The best so far: total IoU, stretch, stretched template, cameras.
+    let mut best: Option<(f32, f32, Template, Vec<(OrthoCamera, f32)>)> = None;
     let mut tried = 0;
-    let mut try_aspect = |aspect: f32, best: &mut Option<Scaled>| {
+    let mut try_aspect = |aspect: f32, best: &mut Option<(f32, f32, Template, Vec<(OrthoCamera, f32)>)>| {
         let stretched = stretch(template, aspect);
         let cameras: Vec<(OrthoCamera, f32)> =
             prepared.iter().zip(Panel::BOTH).map(|((mask, lm), panel)| scaling::auto_scale(&stretched.mesh, panel, mask, lm)).collect();
         let score = cameras.iter().map(|c| c.1).sum::<f32>();
-        if best.as_ref().is_none_or(|b| score > b.score) {
-            *best = Some(Scaled { score, aspect, template: stretched, cameras, prepared: Vec::new() });
+        if best.as_ref().is_none_or(|(top, ..)| score > *top) {
+            *best = Some((score, aspect, stretched, cameras));
         }
         events(Event::Step(tried, 2.0 - score));
         tried += 1;
@@ -415,14 +414,13 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
     ASPECTS.iter().for_each(|&a| try_aspect(a, &mut best));
     // Beyond the grid while the best stretch is the last one on that side.
     for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
-        while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
+        while best.as_ref().is_some_and(|(_, a, ..)| *a == edge) && (0.5..=2.0).contains(&(edge * factor)) {
             edge *= factor;
             try_aspect(edge, &mut best);
         }
     }
-    let mut best = best.expect("at least one aspect");
-    best.prepared = prepared;
-    best
+    let (_, aspect, template, cameras) = best.expect("at least one aspect");
+    Scaled { aspect, template, cameras, prepared }
 }
 
 /// Height-to-width stretches of the template tried by automatic scaling.

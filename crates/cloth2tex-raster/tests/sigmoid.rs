@@ -22,7 +22,7 @@ fn table_matches_the_formula_over_the_range_in_use() {
 
 #[test]
 fn clamp_point_is_where_one_minus_d_reaches_min_open() {
-    let x = SigmoidTable::CLAMPED as f64;
+    let x = SigmoidTable::get().clamped() as f64;
     let open = 1.0 - 1.0 / (1.0 + (-x).exp());
     assert!((open / MIN_OPEN as f64 - 1.0).abs() < 1e-4, "1 - D = {open} at the clamp");
 }

@@ -37,17 +37,11 @@ fn copy_ints<B: Backend>(t: &IntTensor<B>) -> Vec<i64> {
 /// element type.
 impl HostTensors for Flex {
     fn host_floats(t: &FloatTensor<Self>) -> Cow<'_, [f32]> {
-        match t.as_slice::<f32>() {
-            Some(values) => Cow::Borrowed(values),
-            None => Cow::Owned(copy_floats::<Self>(t)),
-        }
+        t.as_slice::<f32>().map_or_else(|| Cow::Owned(copy_floats::<Self>(t)), Cow::Borrowed)
     }
 
     fn host_ints(t: &IntTensor<Self>) -> Cow<'_, [i64]> {
-        match t.as_slice::<i64>() {
-            Some(values) => Cow::Borrowed(values),
-            None => Cow::Owned(copy_ints::<Self>(t)),
-        }
+        t.as_slice::<i64>().map_or_else(|| Cow::Owned(copy_ints::<Self>(t)), Cow::Borrowed)
     }
 }
 

@@ -435,6 +435,9 @@ pub struct SigmoidTable {
     log_open: Vec<f32>,
     /// `ln(MIN_OPEN)`.
     floor: f32,
+    /// `ln(1 / MIN_OPEN - 1)`: from here on `1 - D` is clamped at
+    /// `MIN_OPEN` (and the coverage has no gradient).
+    clamped: f32,
 }
 
 impl SigmoidTable {
@@ -442,9 +445,6 @@ impl SigmoidTable {
     const HI: f32 = 14.0;
     /// Table entries per unit of `x`.
     const DENSITY: f32 = 256.0;
-    /// `ln(1 / MIN_OPEN - 1)`: from here on `1 - D` is clamped at
-    /// `MIN_OPEN` (and the coverage has no gradient).
-    pub const CLAMPED: f32 = 13.815_509;
 
     /// The shared table.
     pub fn get() -> &'static SigmoidTable {
@@ -460,7 +460,7 @@ impl SigmoidTable {
                     (prob as f32, log_open as f32)
                 })
                 .unzip();
-            SigmoidTable { prob, log_open, floor: MIN_OPEN.ln() }
+            SigmoidTable { prob, log_open, floor: MIN_OPEN.ln(), clamped: (1.0 / MIN_OPEN - 1.0).ln() }
         })
     }
 
@@ -470,6 +470,11 @@ impl SigmoidTable {
         let i = (t as usize).min(table.len() - 2);
         let f = t - i as f32;
         table[i] + f * (table[i + 1] - table[i])
+    }
+
+    /// The `x` from which `1 - sigmoid(x)` is clamped at `MIN_OPEN`.
+    pub fn clamped(&self) -> f32 {
+        self.clamped
     }
 
     /// `sigmoid(x)`.
@@ -626,7 +631,7 @@ pub fn soft_silhouette_backward(
             let mut g = [Vec2::ZERO; 3];
             for_near_pixels(tri, sigma, (h, w), &silent, |i, sd, k, s| {
                 let x = sd / sigma;
-                if x >= SigmoidTable::CLAMPED {
+                if x >= table.clamped() {
                     return;
                 }
                 // dA/dD = prod of the others = (1 - A) / (1 - D); dD/d(sd) = D (1 - D) / sigma.

@@ -84,6 +84,7 @@ pub(crate) mod cpu {
         float_tensor::<B>(out, &[h, w], &device)
     }
 }
+
 macro_rules! cpu_backend {
     ($backend:ty) => {
         impl RasterBackend for $backend {
