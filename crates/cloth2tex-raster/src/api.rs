@@ -14,13 +14,16 @@ pub struct Raster {
     /// Barycentric coordinates of each pixel centre in its face, `[H, W, 3]`
     /// (zero on background); differentiable with respect to positions.
     pub bary: Tensor<3>,
-    /// 1 where a face covers the pixel, else 0, `[H, W]`.
-    pub mask: Tensor<2>,
     positions: Tensor<2>,
     faces: Tensor<2, Int>,
 }
 
 impl Raster {
+    /// 1 where a face covers the pixel, else 0, `[H, W]`.
+    pub fn mask(&self) -> Tensor<2> {
+        self.face_ids.clone().greater_equal_elem(0).float()
+    }
+
     /// Depth of the visible surface per pixel, `[H, W]` (0 on background;
     /// see `mask`), interpolated from the vertices: differentiable.
     pub fn depth(&self) -> Tensor<2> {
@@ -33,19 +36,10 @@ impl Raster {
 /// pixel x, pixel y, depth, as a camera's `project_tensor` gives them) into
 /// a `height` x `width` image with a z-buffer.
 pub fn rasterize(positions: Tensor<2>, faces: Tensor<2, Int>, height: usize, width: usize) -> Raster {
-    let face_ids = Tensor::<2, Int>::from_dispatch(<Dispatch as RasterBackend>::raster_faces(
-        positions.clone().into_dispatch(),
-        faces.clone().into_dispatch(),
-        height,
-        width,
-    ));
-    let mask = face_ids.clone().greater_equal_elem(0).float();
-    let bary = Tensor::<3>::from_dispatch(<Dispatch as RasterBackend>::raster_bary(
-        positions.clone().into_dispatch(),
-        faces.clone().into_dispatch(),
-        face_ids.clone().into_dispatch(),
-    ));
-    Raster { face_ids, bary, mask, positions, faces }
+    let (face_ids, bary) =
+        <Dispatch as RasterBackend>::raster(positions.clone().into_dispatch(), faces.clone().into_dispatch(), height, width);
+    let (face_ids, bary) = (Tensor::<2, Int>::from_dispatch(face_ids), Tensor::<3>::from_dispatch(bary));
+    Raster { face_ids, bary, positions, faces }
 }
 
 /// Interpolates `attributes` (`[A, C]`, indexed per face corner by

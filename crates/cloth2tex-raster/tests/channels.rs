@@ -40,13 +40,13 @@ fn interpolate_instances_agree_channel_by_channel() {
         let attr = random(6 * c, 10 + c as u64, -1.0, 1.0);
         let grad = random(64 * c, 20 + c as u64, -1.0, 1.0);
         let out = kernels::interpolate_forward(&attr, c, &faces, &ids, &bary);
-        let (g_attr, g_bary) = kernels::interpolate_backward(&attr, c, &faces, &ids, &bary, &grad);
+        let (g_attr, g_bary) = kernels::interpolate_backward(&attr, c, &faces, &ids, &bary, &grad, true);
         let mut g_bary_sum = vec![0f32; g_bary.len()];
         for ch in 0..c {
             let a1 = channel(&attr, c, ch);
             let g1 = channel(&grad, c, ch);
             assert_close(&channel(&out, c, ch), &kernels::interpolate_forward(&a1, 1, &faces, &ids, &bary), &format!("c={c} out"));
-            let (ga1, gb1) = kernels::interpolate_backward(&a1, 1, &faces, &ids, &bary, &g1);
+            let (ga1, gb1) = kernels::interpolate_backward(&a1, 1, &faces, &ids, &bary, &g1, true);
             assert_close(&channel(&g_attr, c, ch), &ga1, &format!("c={c} attribute gradient"));
             g_bary_sum.iter_mut().zip(gb1).for_each(|(s, g)| *s += g);
         }

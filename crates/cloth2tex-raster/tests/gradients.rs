@@ -170,7 +170,7 @@ fn textured_render_gradient_flows_to_positions() {
         let d = p.device();
         let r = rasterize(p, ints(&faces, [3, 3], &d), H, W);
         let uvs = interpolate(tensor(&uv, [9, 2], &d), ints(&faces, [3, 3], &d), &r);
-        flat(texture(tensor(&tex, [8, 8, 3], &d), uvs) * r.mask.unsqueeze_dim::<3>(2))
+        flat(texture(tensor(&tex, [8, 8, 3], &d), uvs) * r.mask().unsqueeze_dim::<3>(2))
     };
     check("render/positions", &pos, [9, 3], 2e-3, 3e-2, f, |a, b| face_ids(a) == face_ids(b));
 }
@@ -182,7 +182,7 @@ fn coverage_of_a_known_triangle_equals_its_area() {
     let d = plain();
     let p = tensor(&pos, [3, 3], &d);
     let faces = ints(&[0, 1, 2], [1, 3], &d);
-    let hard: f32 = values(rasterize(p.clone(), faces.clone(), H, W).mask).iter().sum();
+    let hard: f32 = values(rasterize(p.clone(), faces.clone(), H, W).mask()).iter().sum();
     // Pixel-centre sampling: within one perimeter's worth of half pixels.
     assert!((hard - 60.0).abs() <= 0.5 * (12.0 + 10.0 + 15.7), "hard coverage {hard}");
     for sigma in [0.1, 0.5] {

@@ -73,7 +73,7 @@ pub fn run(runs: usize) -> Result<Figures> {
     // +-1 pattern on the covered pixels and 0 on the background (as under a
     // masked photometric loss), so the figure is the ops' own cost and not
     // that of a loss's elementwise tensor ops.
-    let coverage = rasterize(cam512.project_tensor(positions(mesh, &device)), faces.clone(), 512, 512).mask;
+    let coverage = rasterize(cam512.project_tensor(positions(mesh, &device)), faces.clone(), 512, 512).mask();
     let signs: Vec<f32> = (0..512 * 512 * 3).map(|i| if (i / 3 + i % 3) % 2 == 0 { 1.0 } else { -1.0 }).collect();
     let upstream = Tensor::<3>::from_data(TensorData::new(signs, [512, 512, 3]), &device) * coverage.unsqueeze_dim::<3>(2);
     rows.push((

@@ -6,7 +6,7 @@ use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
 use burn::backend::autodiff::Autodiff;
 use burn::backend::tensor::{FloatTensor, IntTensor};
-use burn::backend::{AutodiffBackend, Backend, TensorMetadata};
+use burn::backend::{Backend, TensorMetadata};
 
 use super::host::{faces, float_tensor, floats, ints, points, HostTensors};
 use super::{kernels, RasterBackend};
@@ -55,6 +55,7 @@ impl<B: HostTensors> Backward<B, 2> for InterpolateBackward {
             &ints::<B>(&ids),
             &floats::<B>(&bary).0,
             &floats::<B>(&grad).0,
+            node_attr.is_some(),
         );
         give::<B>(grads, node_attr.as_ref().map(|n| &n.id), || float_tensor::<B>(ga, &ashape, &device));
         give::<B>(grads, node_bary.as_ref().map(|n| &n.id), || float_tensor::<B>(gb, &bshape, &device));
@@ -107,18 +108,17 @@ impl<B: HostTensors> Backward<B, 1> for SilhouetteBackward {
 }
 
 impl<B: RasterBackend + HostTensors, C: CheckpointStrategy> RasterBackend for Autodiff<B, C> {
-    fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
-        B::raster_faces(Self::inner(p), f, h, w)
-    }
-
-    fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
+    fn raster(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
         match BaryBackward.prepare::<C>([p.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let pos = p.primitive().clone();
-                let out = B::raster_bary(pos.clone(), f.clone(), ids.clone());
-                prep.finish((pos, f, ids), out)
+                let (ids, bary) = B::raster(pos.clone(), f.clone(), h, w);
+                (ids.clone(), prep.finish((pos, f, ids), bary))
             }
-            OpsKind::UnTracked(prep) => prep.finish(B::raster_bary(p.into_primitive(), f, ids)),
+            OpsKind::UnTracked(prep) => {
+                let (ids, bary) = B::raster(p.into_primitive(), f, h, w);
+                (ids, prep.finish(bary))
+            }
         }
     }
 

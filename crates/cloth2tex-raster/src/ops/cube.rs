@@ -294,42 +294,50 @@ fn soft_kernel<F: Float, I: Int>(
 /// GPU tensors are copied to the host for the backward passes.
 impl HostTensors for CubeBackend {}
 
-impl RasterBackend for CubeBackend {
-    fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
-        let (p, f) = (into_contiguous(p), into_contiguous(f));
-        let (out, count, dim) = output(&f, vec![h, w], f.dtype, h * w);
-        let dtypes = dtypes(&p, &f);
-        raster_kernel::launch(
-            &out.client,
-            count,
-            dim,
-            p.into_tensor_arg(),
-            f.into_tensor_arg(),
-            out.clone().into_tensor_arg(),
-            w as u32,
-            BACKGROUND as i32,
-            dtypes,
-        );
-        out
-    }
+/// The visible face per pixel (the forward hard raster).
+fn raster_faces(p: FloatTensor<CubeBackend>, f: IntTensor<CubeBackend>, h: usize, w: usize) -> IntTensor<CubeBackend> {
+    let (p, f) = (into_contiguous(p), into_contiguous(f));
+    let (out, count, dim) = output(&f, vec![h, w], f.dtype, h * w);
+    let dtypes = dtypes(&p, &f);
+    raster_kernel::launch(
+        &out.client,
+        count,
+        dim,
+        p.into_tensor_arg(),
+        f.into_tensor_arg(),
+        out.clone().into_tensor_arg(),
+        w as u32,
+        BACKGROUND as i32,
+        dtypes,
+    );
+    out
+}
 
-    fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
-        let (p, f, ids) = (into_contiguous(p), into_contiguous(f), into_contiguous(ids));
-        let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
-        let (out, count, dim) = output(&p, vec![h, w, 3], p.dtype, h * w);
-        let dtypes = dtypes(&p, &f);
-        bary_kernel::launch(
-            &out.client,
-            count,
-            dim,
-            p.into_tensor_arg(),
-            f.into_tensor_arg(),
-            ids.into_tensor_arg(),
-            out.clone().into_tensor_arg(),
-            w as u32,
-            dtypes,
-        );
-        out
+/// The barycentrics of each pixel centre in its face.
+fn raster_bary(p: FloatTensor<CubeBackend>, f: IntTensor<CubeBackend>, ids: &IntTensor<CubeBackend>) -> FloatTensor<CubeBackend> {
+    let (p, f, ids) = (into_contiguous(p), into_contiguous(f), into_contiguous(ids.clone()));
+    let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
+    let (out, count, dim) = output(&p, vec![h, w, 3], p.dtype, h * w);
+    let dtypes = dtypes(&p, &f);
+    bary_kernel::launch(
+        &out.client,
+        count,
+        dim,
+        p.into_tensor_arg(),
+        f.into_tensor_arg(),
+        ids.into_tensor_arg(),
+        out.clone().into_tensor_arg(),
+        w as u32,
+        dtypes,
+    );
+    out
+}
+
+impl RasterBackend for CubeBackend {
+    fn raster(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
+        let ids = raster_faces(p.clone(), f.clone(), h, w);
+        let bary = raster_bary(p, f, &ids);
+        (ids, bary)
     }
 
     fn raster_interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {

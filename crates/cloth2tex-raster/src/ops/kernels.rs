@@ -44,19 +44,28 @@ fn par_scatter(n: usize, len: usize, out: &mut [f32], body: impl Fn(usize, &mut 
         .unwrap_or_else(|| vec![0f32; len])
 }
 
-/// `a += b`, elementwise (the reduction of per-thread accumulators).
+/// `a += b`, elementwise and in parallel (the reduction of per-thread
+/// accumulators).
 fn add_into(mut a: Vec<f32>, b: Vec<f32>) -> Vec<f32> {
-    a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+    const CHUNK: usize = 1 << 15;
+    a.par_chunks_mut(CHUNK).zip(b.par_chunks(CHUNK)).for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(x, y)| *x += y));
     a
 }
 
-/// Fills `out` (items of `stride` floats) in parallel blocks: `body(item, slot)`.
+/// Fills `out` (items of `stride` floats) in parallel blocks of items:
+/// `body(first item, block)`.
+#[inline(always)]
+fn par_blocks(out: &mut [f32], stride: usize, body: impl Fn(usize, &mut [f32]) + Sync) {
+    const BLOCK: usize = 2048;
+    out.par_chunks_mut(BLOCK * stride).enumerate().for_each(|(b, block)| body(b * BLOCK, block));
+}
+
+/// Fills `out` (items of `stride` floats) in parallel: `body(item, slot)`.
 #[inline(always)]
 fn par_items(out: &mut [f32], stride: usize, body: impl Fn(usize, &mut [f32]) + Sync) {
-    const BLOCK: usize = 2048;
-    out.par_chunks_mut(BLOCK * stride).enumerate().for_each(|(b, block)| {
+    par_blocks(out, stride, |first, block| {
         for (j, slot) in block.chunks_exact_mut(stride).enumerate() {
-            body(b * BLOCK + j, slot);
+            body(first + j, slot);
         }
     });
 }
@@ -92,6 +101,21 @@ const BAND: usize = 16;
 /// Per pixel, the visible face (or `BACKGROUND`) and its depth (+inf where
 /// none). Faces are binned into bands of rows that threads fill in parallel.
 pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec<i64>, Vec<f32>) {
+    let (face, depth, _) = raster_scan::<false>(pix, faces, h, w);
+    (face, depth)
+}
+
+/// Per pixel, the visible face (or `BACKGROUND`) and the barycentrics of
+/// the pixel centre in it (3 per pixel, zero on background): what
+/// [`bary_forward`] gives for these faces, found in the same scan.
+pub fn raster_hard_bary(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec<i64>, Vec<f32>) {
+    let (face, _, bary) = raster_scan::<true>(pix, faces, h, w);
+    (face, bary)
+}
+
+/// The z-buffer scan behind [`raster_hard`]: face ids, depths and, when
+/// `BARY`, the winning face's barycentrics (else an empty vector).
+fn raster_scan<const BARY: bool>(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec<i64>, Vec<f32>, Vec<f32>) {
     let bands = h.div_ceil(BAND);
     let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
     for (f, t) in faces.iter().enumerate() {
@@ -107,12 +131,15 @@ pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec
     }
     let mut depth = vec![f32::INFINITY; h * w];
     let mut face = vec![BACKGROUND; h * w];
+    let mut bary = vec![0f32; if BARY { h * w * 3 } else { 0 }];
+    let mut bary_bands: Vec<&mut [f32]> =
+        if BARY { bary.chunks_mut(BAND * w * 3).collect() } else { (0..bands).map(|_| Default::default()).collect() };
     depth
         .par_chunks_mut(BAND * w)
         .zip(face.par_chunks_mut(BAND * w))
-        .zip(bins.par_iter())
+        .zip(bins.par_iter().zip(bary_bands.par_iter_mut()))
         .enumerate()
-        .for_each(|(band, ((depth, face), bin))| {
+        .for_each(|(band, ((depth, face), (bin, bary)))| {
             let (row0, rows) = (band * BAND, depth.len() / w);
             for &f in bin {
                 let [a, b, c] = faces[f as usize].map(|i| pix[i as usize]);
@@ -128,12 +155,14 @@ pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec
                 if x0 > x1 || y0 > y1 {
                     continue;
                 }
-                // The barycentrics are affine in the pixel centre: w_k = e_k . (x, y, 1).
+                // The barycentrics are affine in the pixel centre: w_k = e_k . (x, y, 1),
+                // with coordinates relative to corner a (no cancellation far from the origin).
                 let inv = 1.0 / area;
-                let e0 = Vec3::new(b.y - c.y, c.x - b.x, b.x * c.y - b.y * c.x) * inv;
-                let e1 = Vec3::new(c.y - a.y, a.x - c.x, c.x * a.y - c.y * a.x) * inv;
+                let (b_, c_) = ((b - a).truncate(), (c - a).truncate());
+                let e0 = Vec3::new(b_.y - c_.y, c_.x - b_.x, b_.x * c_.y - b_.y * c_.x) * inv;
+                let e1 = Vec3::new(c_.y, -c_.x, 0.0) * inv;
                 for y in y0..=y1 {
-                    let q0 = Vec3::new(x0 as f32 + 0.5, y as f32 + 0.5, 1.0);
+                    let q0 = Vec3::new(x0 as f32 + 0.5 - a.x, y as f32 + 0.5 - a.y, 1.0);
                     let (mut w0, mut w1) = (e0.dot(q0), e1.dot(q0));
                     let row = &mut face[(y as usize - row0) * w..][..w];
                     let zrow = &mut depth[(y as usize - row0) * w..][..w];
@@ -144,6 +173,9 @@ pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec
                             if z < zrow[x] {
                                 zrow[x] = z;
                                 row[x] = f as i64;
+                                if BARY {
+                                    bary[3 * ((y as usize - row0) * w + x)..][..3].copy_from_slice(&[w0, w1, w2]);
+                                }
                             }
                         }
                         w0 += e0.x;
@@ -152,7 +184,7 @@ pub fn raster_hard(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> (Vec
                 }
             }
         });
-    (face, depth)
+    (face, depth, bary)
 }
 
 /// Edge functions of pixel centre `q` in triangle `(a, b, c)` and their sum.
@@ -244,7 +276,8 @@ fn interpolate_fwd<const C: usize>(attr: &[f32], c: usize, attr_faces: &[[u32; 3
     out
 }
 
-/// Gradients of `interpolate_forward` for the attributes and the barycentrics.
+/// Gradients of `interpolate_forward` for the attributes (when
+/// `attr_grad`; else an empty vector) and the barycentrics.
 pub fn interpolate_backward(
     attr: &[f32],
     c: usize,
@@ -252,8 +285,9 @@ pub fn interpolate_backward(
     face_ids: &[i64],
     bary: &[f32],
     grad: &[f32],
+    attr_grad: bool,
 ) -> (Vec<f32>, Vec<f32>) {
-    by_channels!(c, interpolate_bwd(attr, c, attr_faces, face_ids, bary, grad))
+    by_channels!(c, interpolate_bwd(attr, c, attr_faces, face_ids, bary, grad, attr_grad))
 }
 
 fn interpolate_bwd<const C: usize>(
@@ -263,21 +297,24 @@ fn interpolate_bwd<const C: usize>(
     face_ids: &[i64],
     bary: &[f32],
     grad: &[f32],
+    attr_grad: bool,
 ) -> (Vec<f32>, Vec<f32>) {
     let mut g_bary = vec![0f32; bary.len()];
-    let g_attr = par_scatter(face_ids.len(), attr.len(), &mut g_bary, |i, g_attr, gb| {
+    let len = if attr_grad { attr.len() } else { 0 };
+    let g_attr = par_scatter(face_ids.len(), len, &mut g_bary, |i, g_attr, gb| {
         let c = width::<C>(c);
         let Some(t) = corner_rows(face_ids[i], attr_faces) else { return };
         let g = &grad[i * c..][..c];
         for k in 0..3 {
-            let (b, base) = (bary[3 * i + k], t[k] as usize * c);
-            let (a, ga) = (&attr[base..][..c], &mut g_attr[base..][..c]);
-            let mut dot = 0.0;
-            for ch in 0..c {
-                ga[ch] += b * g[ch];
-                dot += a[ch] * g[ch];
+            let base = t[k] as usize * c;
+            let a = &attr[base..][..c];
+            gb[k] = (0..c).map(|ch| a[ch] * g[ch]).sum();
+            if attr_grad {
+                let (b, ga) = (bary[3 * i + k], &mut g_attr[base..][..c]);
+                for ch in 0..c {
+                    ga[ch] += b * g[ch];
+                }
             }
-            gb[k] = dot;
         }
     });
     (g_attr, g_bary)
@@ -336,13 +373,25 @@ pub fn texture_forward(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) 
 
 fn texture_fwd<const C: usize>(tex: &[f32], tw: usize, th: usize, c: usize, uv: &[f32]) -> Vec<f32> {
     let mut out = vec![0f32; uv.len() / 2 * width::<C>(c)];
-    par_items(&mut out, width::<C>(c), |i, px| {
+    par_blocks(&mut out, width::<C>(c), |first, block| {
         let c = width::<C>(c);
-        let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
-        for (&t, wgt) in s.texels.iter().zip(s.weights()) {
-            let texel = &tex[t * c..][..c];
-            for ch in 0..c {
-                px[ch] += wgt * texel[ch];
+        // A pixel at the previous pixel's UV copies its colour: a run of
+        // background pixels (all at UV 0) costs one lookup.
+        let mut prev = None;
+        for j in 0..block.len() / c {
+            let at = Vec2::new(uv[2 * (first + j)], uv[2 * (first + j) + 1]);
+            if prev == Some(at) {
+                block.copy_within((j - 1) * c..j * c, j * c);
+                continue;
+            }
+            prev = Some(at);
+            let s = Bilinear::at(at, tw, th);
+            let px = &mut block[j * c..][..c];
+            for (&t, wgt) in s.texels.iter().zip(s.weights()) {
+                let texel = &tex[t * c..][..c];
+                for ch in 0..c {
+                    px[ch] += wgt * texel[ch];
+                }
             }
         }
     });
@@ -364,19 +413,20 @@ fn texture_bwd<const C: usize>(tex: &[f32], tw: usize, th: usize, c: usize, uv: 
             return;
         }
         let s = Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
-        for (&t, wgt) in s.texels.iter().zip(s.weights()) {
-            let gt = &mut g_tex[t * c..][..c];
+        let Vec2 { x: fx, y: fy } = s.frac;
+        // Per texel, its weight's share of the gradient and g . colour.
+        let mut dots = [0f32; 4];
+        for (k, wgt) in s.weights().into_iter().enumerate() {
+            let t = s.texels[k] * c;
+            let (texel, gt) = (&tex[t..][..c], &mut g_tex[t..][..c]);
             for ch in 0..c {
                 gt[ch] += wgt * g[ch];
+                dots[k] += g[ch] * texel[ch];
             }
         }
-        let [t00, t10, t01, t11] = s.texels.map(|t| &tex[t * c..][..c]);
-        let Vec2 { x: fx, y: fy } = s.frac;
-        let (mut du, mut dv) = (0.0, 0.0);
-        for ch in 0..c {
-            du += g[ch] * ((1.0 - fy) * (t10[ch] - t00[ch]) + fy * (t11[ch] - t01[ch]));
-            dv += g[ch] * ((1.0 - fx) * (t01[ch] - t00[ch]) + fx * (t11[ch] - t10[ch]));
-        }
+        // Differences of the dots: a flat texture gives exactly no UV gradient.
+        let du = (1.0 - fy) * (dots[1] - dots[0]) + fy * (dots[3] - dots[2]);
+        let dv = (1.0 - fx) * (dots[2] - dots[0]) + fx * (dots[3] - dots[1]);
         gu[0] = du * s.dfrac.x;
         gu[1] = dv * s.dfrac.y;
     });

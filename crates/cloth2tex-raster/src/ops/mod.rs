@@ -20,12 +20,11 @@ use host::{faces, float_tensor, floats, ints, points};
 /// faces are `[F, 3]` vertex indices.
 #[backend_extension(Autodiff, Flex, NdArray, Cube: cfg(feature = "wgpu"))]
 pub trait RasterBackend: Backend {
-    /// Hard raster with a z-buffer: the visible face per pixel `[H, W]`
-    /// (-1 for background). Not differentiable.
-    fn raster_faces(positions: FloatTensor<Self>, faces: IntTensor<Self>, height: usize, width: usize) -> IntTensor<Self>;
-    /// Barycentric coordinates `[H, W, 3]` of each pixel centre in its face
-    /// (`face_ids` `[H, W]`); differentiable with respect to `positions`.
-    fn raster_bary(positions: FloatTensor<Self>, faces: IntTensor<Self>, face_ids: IntTensor<Self>) -> FloatTensor<Self>;
+    /// Hard raster with a z-buffer: the visible face per pixel `[H, W]` (-1
+    /// for background; not differentiable) and the barycentric coordinates
+    /// `[H, W, 3]` of each pixel centre in it (differentiable with respect
+    /// to `positions`).
+    fn raster(positions: FloatTensor<Self>, faces: IntTensor<Self>, height: usize, width: usize) -> (IntTensor<Self>, FloatTensor<Self>);
     /// Per-pixel attributes `[H, W, C]` from `attributes` `[A, C]` indexed per
     /// face corner by `attribute_faces` `[F, 3]`; differentiable with respect to
     /// the attributes and the barycentrics.
@@ -47,17 +46,10 @@ pub trait RasterBackend: Backend {
 pub(crate) mod cpu {
     use super::*;
 
-    pub fn raster_faces<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> IntTensor<B> {
+    pub fn raster<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, h: usize, w: usize) -> (IntTensor<B>, FloatTensor<B>) {
         let device = positions.device();
-        let (face, _) = kernels::raster_hard(&points::<B>(&positions), &faces::<B>(&f), h, w);
-        B::int_from_data(burn::tensor::TensorData::new(face, [h, w]), &device)
-    }
-
-    pub fn raster_bary<B: HostTensors>(positions: FloatTensor<B>, f: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
-        let device = positions.device();
-        let shape = ids.shape().to_vec();
-        let out = kernels::bary_forward(&points::<B>(&positions), &faces::<B>(&f), &ints::<B>(&ids), shape[1]);
-        float_tensor::<B>(out, &[shape[0], shape[1], 3], &device)
+        let (face, bary) = kernels::raster_hard_bary(&points::<B>(&positions), &faces::<B>(&f), h, w);
+        (B::int_from_data(burn::tensor::TensorData::new(face, [h, w]), &device), float_tensor::<B>(bary, &[h, w, 3], &device))
     }
 
     pub fn interpolate<B: HostTensors>(attr: FloatTensor<B>, bary: FloatTensor<B>, af: IntTensor<B>, ids: IntTensor<B>) -> FloatTensor<B> {
@@ -88,11 +80,8 @@ pub(crate) mod cpu {
 macro_rules! cpu_backend {
     ($backend:ty) => {
         impl RasterBackend for $backend {
-            fn raster_faces(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> IntTensor<Self> {
-                cpu::raster_faces::<Self>(p, f, h, w)
-            }
-            fn raster_bary(p: FloatTensor<Self>, f: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
-                cpu::raster_bary::<Self>(p, f, ids)
+            fn raster(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
+                cpu::raster::<Self>(p, f, h, w)
             }
             fn raster_interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
                 cpu::interpolate::<Self>(a, b, af, ids)
