@@ -1,9 +1,10 @@
 //! Texture recovery by direct projection ("baking"): each texel's fitted
 //! surface point takes its colour from the view that sees it most squarely,
-//! with visibility from that view's depth buffer.
+//! with visibility from that view's depth buffer. Texels seen only edge-on
+//! keep that colour but do not count as observed.
 
 use cloth2tex_mesh::Mesh;
-use cloth2tex_raster::ops::kernels::{bary_forward, raster_hard, Bilinear};
+use cloth2tex_raster::ops::kernels::{raster_hard, raster_hard_bary, Bilinear};
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Vec2, Vec3};
 use image::{GrayImage, Luma, Rgba, RgbaImage, RgbImage};
@@ -34,8 +35,7 @@ impl UvRaster {
     pub fn new(mesh: &Mesh, size: u32) -> Self {
         let s = size as f32;
         let uvp: Vec<Vec3> = mesh.uvs.iter().map(|uv| Vec3::new(uv.x * s, (1.0 - uv.y) * s, 0.0)).collect();
-        let (face, _) = raster_hard(&uvp, &mesh.face_uvs, size as usize, size as usize);
-        let bary = bary_forward(&uvp, &mesh.face_uvs, &face, size as usize);
+        let (face, bary) = raster_hard_bary(&uvp, &mesh.face_uvs, size as usize, size as usize);
         UvRaster { size, face, bary }
     }
 
@@ -54,7 +54,17 @@ impl UvRaster {
 /// Depth tolerance (metres) for a texel to count as visible.
 const DEPTH_TOLERANCE: f32 = 0.012;
 
-/// Bakes the texture over the UV raster `uv`; returns it and the mask of observed texels.
+/// The smallest cosine between a texel's normal and the direction to the
+/// camera that sees it best for the texel to count as observed (the
+/// surface turned at most about 70 degrees away). Beyond it one photo pixel
+/// spans three or more texels along the surface, so the colour is a smear
+/// of its neighbours': such texels keep it in the texture, but the
+/// observed mask leaves them to inpainting. On `bench synthetic` they are
+/// 2-3% of the panels, mostly along the side seams, and the worst-recovered.
+pub const MIN_FACING: f32 = 0.35;
+
+/// Bakes the texture over the UV raster `uv`; returns it and the mask of
+/// observed texels (seen at a facing of at least [`MIN_FACING`]).
 pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayImage) {
     let size = uv.size;
     let normals = mesh.vertex_normals();
@@ -66,7 +76,7 @@ pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayIma
         })
         .collect();
     let n = (size * size) as usize;
-    let texels: Vec<Option<[f32; 3]>> = (0..n)
+    let texels: Vec<Option<(f32, [f32; 3])>> = (0..n)
         .into_par_iter()
         .map(|i| {
             let p = uv.at(mesh, &mesh.positions, i)?;
@@ -87,12 +97,14 @@ pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayIma
                     best = Some((facing, sample(ph.image, Vec2::new(q.x, q.y))));
                 }
             }
-            best.map(|(_, c)| c)
+            best
         })
         .collect();
-    let observed = GrayImage::from_fn(size, size, |x, y| Luma([if texels[(y * size + x) as usize].is_some() { 255 } else { 0 }]));
-    let used = uv.used();
-    let texture = fill_holes(&texels, &used, size);
+    let observed = GrayImage::from_fn(size, size, |x, y| {
+        Luma([if texels[(y * size + x) as usize].is_some_and(|(f, _)| f >= MIN_FACING) { 255 } else { 0 }])
+    });
+    let seen: Vec<Option<[f32; 3]>> = texels.iter().map(|t| t.map(|(_, c)| c)).collect();
+    let texture = fill_holes(&seen, &uv.used(), size);
     (texture, observed)
 }
 

@@ -183,7 +183,7 @@ pub struct Report {
     /// Mean absolute colour difference (0-255) between render and photo
     /// where both the render and the mask cover a pixel.
     pub photometric_error: [f32; 2],
-    /// Share of the UV panels' texels seen in a photo.
+    /// Share of the UV panels' texels observed (see [`Fit::observed`]).
     pub observed_fraction: f32,
     /// Silhouette loss per step.
     pub losses: Vec<f32>,
@@ -199,7 +199,8 @@ pub struct Fit {
     pub mesh: Mesh,
     /// Recovered UV texture (RGBA; transparent outside the panels).
     pub texture: RgbaImage,
-    /// Texels observed in either photo (255).
+    /// Texels observed in either photo (255), at a facing of at least
+    /// [`bake::MIN_FACING`].
     pub observed: GrayImage,
     /// Cameras of the fitted mesh in the front and back photo (input resolution).
     pub cameras: [OrthoCamera; 2],

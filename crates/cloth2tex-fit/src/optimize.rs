@@ -4,7 +4,7 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 use cloth2tex_mesh::Mesh;
-use cloth2tex_raster::ops::kernels::{bary_forward, interpolate_forward, raster_hard};
+use cloth2tex_raster::ops::kernels::{interpolate_forward, raster_hard_bary};
 use cloth2tex_raster::{texture, Projection};
 use glam::Vec3;
 use image::{GrayImage, Rgba, RgbaImage};
@@ -20,8 +20,7 @@ const W_TV: f32 = 1.0;
 fn samples(mesh: &Mesh, photo: &Photo) -> (Vec<f32>, Vec<f32>) {
     let (w, h) = (photo.image.width() as usize, photo.image.height() as usize);
     let pix: Vec<Vec3> = mesh.positions.iter().map(|p| photo.camera.project(*p)).collect();
-    let (face, _) = raster_hard(&pix, &mesh.faces, h, w);
-    let bary = bary_forward(&pix, &mesh.faces, &face, w);
+    let (face, bary) = raster_hard_bary(&pix, &mesh.faces, h, w);
     let uv_attr: Vec<f32> = mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
     let uv = interpolate_forward(&uv_attr, 2, &mesh.face_uvs, &face, &bary);
     let (mut uvs, mut colours) = (Vec::new(), Vec::new());

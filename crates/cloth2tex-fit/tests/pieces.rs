@@ -139,3 +139,44 @@ fn inputs_are_checked_with_clear_messages() {
     assert!(read_labelme(&lm, 40, 30, &mut |m| seen.push(m)).unwrap().is_empty());
     assert!(seen[0].contains("unknown landmark label `elbowish`"));
 }
+
+#[test]
+fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
+    use cloth2tex_fit::bake::{bake, Photo, UvRaster};
+    use cloth2tex_raster::{render, Material, RenderOptions};
+    let t = Template::builtin("sweatshirt", &BuildOptions::default()).unwrap();
+    let (lo, hi) = t.mesh.bounds();
+    let known = cloth2tex_raster::draw::checker_texture(256, 16);
+    let front = OrthoCamera::framing(Panel::Front, lo, hi, 384, 384, 0.05);
+    let cameras = [front, front.flipped()];
+    let opts = RenderOptions { material: Material::Texture(&known), shaded: false, supersample: 3 };
+    let shots: Vec<(RgbImage, GrayImage)> = cameras
+        .iter()
+        .map(|cam| {
+            let r = render(&t.mesh, cam, &opts);
+            let rgb = RgbImage::from_fn(r.width(), r.height(), |x, y| {
+                let p = r.get_pixel(x, y);
+                Rgb([p[0], p[1], p[2]])
+            });
+            (rgb, GrayImage::from_fn(r.width(), r.height(), |x, y| Luma([r.get_pixel(x, y)[3]])))
+        })
+        .collect();
+    let photos: Vec<Photo> = cameras.iter().zip(&shots).map(|(&camera, (image, mask))| Photo { camera, image, mask }).collect();
+    let uv = UvRaster::new(&t.mesh, 256);
+    let (texture, observed) = bake(&t.mesh, &photos, &uv);
+    let used = uv.used();
+    // Mean colour error of the observed texels and of the used but unobserved ones.
+    let (mut sums, mut counts) = ([0f64; 2], [0usize; 2]);
+    for (i, (r, k)) in texture.pixels().zip(known.pixels()).enumerate() {
+        if used.as_raw()[i] == 0 {
+            continue;
+        }
+        let class = usize::from(observed.as_raw()[i] == 0);
+        sums[class] += (0..3).map(|c| (r[c] as f64 - k[c] as f64).abs()).sum::<f64>() / 3.0;
+        counts[class] += 1;
+    }
+    let share = counts[1] as f64 / (counts[0] + counts[1]) as f64;
+    assert!(share > 0.005 && share < 0.1, "edge-on texels: {:.1}% of the panels", share * 100.0);
+    let (good, edge_on) = (sums[0] / counts[0] as f64, sums[1] / counts[1] as f64);
+    assert!(edge_on > 2.0 * good, "edge-on texels are recovered worse: {edge_on:.1} vs {good:.1} grey levels");
+}
