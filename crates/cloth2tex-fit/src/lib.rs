@@ -21,6 +21,7 @@ use cloth2tex_mesh::{Mesh, Panel, Template};
 use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
 use glam::Vec2;
 use image::{GrayImage, RgbaImage};
+use rayon::prelude::*;
 use serde::Serialize;
 
 pub use inputs::{MaskSource, View};
@@ -174,6 +175,8 @@ pub struct Report {
     pub scaling_iou: [f32; 2],
     /// Height-to-width stretch of the template chosen by automatic scaling.
     pub aspect: f32,
+    /// Blendshape weights chosen by automatic scaling (the pose), by name.
+    pub pose: BTreeMap<String, f32>,
     /// Where each view's garment mask came from.
     pub masks: [MaskSource; 2],
     /// Mean landmark error in pixels (input resolution), where landmarks were given.
@@ -259,7 +262,7 @@ impl Fitter {
         // (scale, placement), and one height-to-width stretch of the
         // template shared by both views (garments differ in proportions).
         let t0 = Instant::now();
-        events(Event::Stage("scaling", ASPECTS.len()));
+        events(Event::Stage("scaling", ASPECTS.len() + template.blendshapes.len() * POSE_WEIGHTS.len()));
         for (view, panel) in views.iter().zip(Panel::BOTH) {
             let known = template.landmarks.view(panel);
             if view.landmarks.is_empty() {
@@ -285,7 +288,7 @@ impl Fitter {
             frames = wider;
             scaled = scale_template(template, &views, &frames, events);
         }
-        let Scaled { aspect, template: stretched, cameras: cams, prepared } = scaled;
+        let Scaled { aspect, pose, template: stretched, cameras: cams, prepared } = scaled;
         let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
         let targets: Vec<silhouette::ViewTarget> = prepared
@@ -357,6 +360,7 @@ impl Fitter {
             masks: [front.mask_source, back.mask_source],
             scaling_iou,
             aspect,
+            pose: pose.into_iter().collect(),
             landmark_error_px,
             photometric_error,
             stages,
@@ -376,7 +380,9 @@ const FRAME_MARGIN: f32 = 0.06;
 struct Scaled {
     /// The template's height-to-width stretch.
     aspect: f32,
-    /// The stretched template.
+    /// The blendshape weights of its pose.
+    pose: Vec<(String, f32)>,
+    /// The posed and stretched template.
     template: Template,
     /// Per view, the working camera and its IoU.
     cameras: Vec<(OrthoCamera, f32)>,
@@ -384,9 +390,21 @@ struct Scaled {
     prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)>,
 }
 
+/// A candidate of automatic scaling and its score (both views' IoU, less
+/// their landmark misses).
+struct Candidate {
+    score: f32,
+    aspect: f32,
+    pose: Vec<(String, f32)>,
+    template: Template,
+    cameras: Vec<(OrthoCamera, f32)>,
+}
+
 /// Automatic scaling of `template` to both views in their working `frames`:
 /// every stretch of [`ASPECTS`] (and on past an end of it while that end is
-/// the best), the best camera per view for each, the best stretch for both.
+/// the best), the best camera per view for each, the best stretch for both;
+/// then, at that stretch, each blendshape in turn at the weights of
+/// [`POSE_WEIGHTS`], kept at the best weight where it raises the score.
 fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
     let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
         .iter()
@@ -398,30 +416,61 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
             (frame.mask(&view.mask), landmarks)
         })
         .collect();
-    // The best so far: total IoU, stretch, stretched template, cameras.
-    let mut best: Option<(f32, f32, Template, Vec<(OrthoCamera, f32)>)> = None;
+    let mut best: Option<Candidate> = None;
     let mut tried = 0;
-    let mut try_aspect = |aspect: f32, best: &mut Option<(f32, f32, Template, Vec<(OrthoCamera, f32)>)>| {
-        let stretched = stretch(template, aspect);
-        let cameras: Vec<(OrthoCamera, f32)> =
-            prepared.iter().zip(Panel::BOTH).map(|((mask, lm), panel)| scaling::auto_scale(&stretched.mesh, panel, mask, lm)).collect();
+    // Scores a candidate and keeps it if it is the best so far.
+    let mut try_candidate = |aspect: f32, pose: Vec<(String, f32)>, best: &mut Option<Candidate>| {
+        let candidate = stretch(&posed(template, &pose), aspect);
+        let cameras: Vec<(OrthoCamera, f32)> = prepared
+            .par_iter()
+            .zip(Panel::BOTH)
+            .map(|((mask, lm), panel)| scaling::auto_scale(&candidate.mesh, panel, mask, lm))
+            .collect();
         let score = cameras.iter().map(|c| c.1).sum::<f32>();
-        if best.as_ref().is_none_or(|(top, ..)| score > *top) {
-            *best = Some((score, aspect, stretched, cameras));
-        }
         events(Event::Step(tried, 2.0 - score));
         tried += 1;
+        if best.as_ref().is_none_or(|b| score > b.score) {
+            *best = Some(Candidate { score, aspect, pose, template: candidate, cameras });
+        }
     };
-    ASPECTS.iter().for_each(|&a| try_aspect(a, &mut best));
+    ASPECTS.iter().for_each(|&a| try_candidate(a, Vec::new(), &mut best));
     // Beyond the grid while the best stretch is the last one on that side.
     for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
-        while best.as_ref().is_some_and(|(_, a, ..)| *a == edge) && (0.5..=2.0).contains(&(edge * factor)) {
+        while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
             edge *= factor;
-            try_aspect(edge, &mut best);
+            try_candidate(edge, Vec::new(), &mut best);
         }
     }
-    let (_, aspect, template, cameras) = best.expect("at least one aspect");
-    Scaled { aspect, template, cameras, prepared }
+    let aspect = best.as_ref().expect("at least one aspect").aspect;
+    for shape in template.blendshapes.iter().filter(|b| in_plane(b)) {
+        let pose = best.as_ref().expect("a best candidate").pose.clone();
+        for &w in &POSE_WEIGHTS {
+            let trial: Vec<(String, f32)> = pose.iter().cloned().chain([(shape.name.clone(), w)]).collect();
+            try_candidate(aspect, trial, &mut best);
+        }
+    }
+    let Candidate { aspect, pose, template, cameras, .. } = best.expect("a best candidate");
+    Scaled { aspect, pose, template, cameras, prepared }
+}
+
+/// Blendshape weights tried by automatic scaling, one blendshape at a time.
+const POSE_WEIGHTS: [f32; 4] = [0.25, 0.5, 0.75, 1.0];
+
+/// Whether a blendshape moves the surface more within the image plane than
+/// in depth: the front and back silhouettes see the first, but a sleeve
+/// swung toward the camera only as foreshortening, which a shorter sleeve
+/// explains as well (and catalog garments lie flat).
+fn in_plane(shape: &cloth2tex_mesh::Blendshape) -> bool {
+    let (xy, z) = shape.offsets.iter().fold((0.0, 0.0), |(xy, z), o| (xy + o.truncate().length(), z + o.z.abs()));
+    xy >= z
+}
+
+/// The template posed by blendshape weights (graph nodes moved with their vertices).
+fn posed(template: &Template, pose: &[(String, f32)]) -> Template {
+    let mut t = template.clone();
+    t.mesh = template.posed(pose).expect("the template's own blendshapes");
+    t.graph.node_positions = t.graph.nodes.iter().map(|&v| t.mesh.positions[v as usize]).collect();
+    t
 }
 
 /// Height-to-width stretches of the template tried by automatic scaling.

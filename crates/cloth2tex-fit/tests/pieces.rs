@@ -180,3 +180,29 @@ fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
     let (good, edge_on) = (sums[0] / counts[0] as f64, sums[1] / counts[1] as f64);
     assert!(edge_on > 2.0 * good, "edge-on texels are recovered worse: {edge_on:.1} vs {good:.1} grey levels");
 }
+
+#[test]
+fn automatic_scaling_recovers_a_sleeve_pose() {
+    use cloth2tex_fit::{FitConfig, Fitter};
+    use cloth2tex_raster::{render, Material, RenderOptions};
+    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
+    let mesh = t.posed(&[("sleeve_lower".to_string(), 0.75)]).unwrap();
+    let (lo, hi) = mesh.bounds();
+    let front = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.06);
+    let (dir, texture) = (tmp("pose"), cloth2tex_raster::draw::checker_texture(64, 4));
+    let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
+    let views: Vec<View> = [(front, "front"), (front.flipped(), "back")]
+        .iter()
+        .map(|(cam, name)| {
+            let path = dir.join(format!("{name}.png"));
+            render(&mesh, cam, &opts).save(&path).unwrap();
+            View::load(&path, None, None, &mut |_| {}).unwrap()
+        })
+        .collect();
+    let fitter = Fitter::new(FitConfig { steps: 1, texture_size: 64, ..FitConfig::default() });
+    let report = fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap().report;
+    let pose = &report.pose;
+    assert!(pose.get("sleeve_lower").is_some_and(|w| (0.5..=1.0).contains(w)), "pose {pose:?}");
+    assert!(!pose.contains_key("sleeve_raise"), "pose {pose:?}");
+    assert!(report.scaling_iou.iter().all(|&iou| iou > 0.97), "IoU after scaling {:?}", report.scaling_iou);
+}
