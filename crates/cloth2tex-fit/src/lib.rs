@@ -262,7 +262,7 @@ impl Fitter {
         // (scale, placement), and one height-to-width stretch of the
         // template shared by both views (garments differ in proportions).
         let t0 = Instant::now();
-        events(Event::Stage("scaling", ASPECTS.len() + template.blendshapes.len() * POSE_WEIGHTS.len()));
+        events(Event::Stage("scaling", ASPECTS.len() + pose_shapes(template).count() * POSE_WEIGHTS.len()));
         for (view, panel) in views.iter().zip(Panel::BOTH) {
             let known = template.landmarks.view(panel);
             if view.landmarks.is_empty() {
@@ -420,7 +420,7 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
     let mut tried = 0;
     // Scores a candidate and keeps it if it is the best so far.
     let mut try_candidate = |aspect: f32, pose: Vec<(String, f32)>, best: &mut Option<Candidate>| {
-        let candidate = stretch(&posed(template, &pose), aspect);
+        let candidate = stretch(posed(template, &pose), aspect);
         let cameras: Vec<(OrthoCamera, f32)> = prepared
             .par_iter()
             .zip(Panel::BOTH)
@@ -442,7 +442,7 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
         }
     }
     let aspect = best.as_ref().expect("at least one aspect").aspect;
-    for shape in template.blendshapes.iter().filter(|b| in_plane(b)) {
+    for shape in pose_shapes(template) {
         let pose = best.as_ref().expect("a best candidate").pose.clone();
         for &w in &POSE_WEIGHTS {
             let trial: Vec<(String, f32)> = pose.iter().cloned().chain([(shape.name.clone(), w)]).collect();
@@ -456,13 +456,15 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[frame::Work
 /// Blendshape weights tried by automatic scaling, one blendshape at a time.
 const POSE_WEIGHTS: [f32; 4] = [0.25, 0.5, 0.75, 1.0];
 
-/// Whether a blendshape moves the surface more within the image plane than
-/// in depth: the front and back silhouettes see the first, but a sleeve
-/// swung toward the camera only as foreshortening, which a shorter sleeve
-/// explains as well (and catalog garments lie flat).
-fn in_plane(shape: &cloth2tex_mesh::Blendshape) -> bool {
-    let (xy, z) = shape.offsets.iter().fold((0.0, 0.0), |(xy, z), o| (xy + o.truncate().length(), z + o.z.abs()));
-    xy >= z
+/// The blendshapes the pose search tries: those that move the surface more
+/// within the image plane than in depth. The front and back silhouettes see
+/// the first, but a sleeve swung toward the camera only as foreshortening,
+/// which a shorter sleeve explains as well (and catalog garments lie flat).
+fn pose_shapes(template: &Template) -> impl Iterator<Item = &cloth2tex_mesh::Blendshape> {
+    template.blendshapes.iter().filter(|shape| {
+        let (xy, z) = shape.offsets.iter().fold((0.0, 0.0), |(xy, z), o| (xy + o.truncate().length(), z + o.z.abs()));
+        xy >= z
+    })
 }
 
 /// The template posed by blendshape weights (graph nodes moved with their vertices).
@@ -477,8 +479,7 @@ fn posed(template: &Template, pose: &[(String, f32)]) -> Template {
 const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];
 
 /// The template with every height multiplied by `aspect` (graph included).
-fn stretch(template: &Template, aspect: f32) -> Template {
-    let mut t = template.clone();
+fn stretch(mut t: Template, aspect: f32) -> Template {
     t.mesh.positions.iter_mut().for_each(|p| p.y *= aspect);
     t.graph.node_positions.iter_mut().for_each(|p| p.y *= aspect);
     t

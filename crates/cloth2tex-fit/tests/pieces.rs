@@ -154,11 +154,8 @@ fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
         .iter()
         .map(|cam| {
             let r = render(&t.mesh, cam, &opts);
-            let rgb = RgbImage::from_fn(r.width(), r.height(), |x, y| {
-                let p = r.get_pixel(x, y);
-                Rgb([p[0], p[1], p[2]])
-            });
-            (rgb, GrayImage::from_fn(r.width(), r.height(), |x, y| Luma([r.get_pixel(x, y)[3]])))
+            let alpha = GrayImage::from_fn(r.width(), r.height(), |x, y| Luma([r.get_pixel(x, y)[3]]));
+            (image::DynamicImage::ImageRgba8(r).to_rgb8(), alpha)
         })
         .collect();
     let photos: Vec<Photo> = cameras.iter().zip(&shots).map(|(&camera, (image, mask))| Photo { camera, image, mask }).collect();
