@@ -178,28 +178,47 @@ fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
     assert!(edge_on > 2.0 * good, "edge-on texels are recovered worse: {edge_on:.1} vs {good:.1} grey levels");
 }
 
-#[test]
-fn automatic_scaling_recovers_a_sleeve_pose() {
-    use cloth2tex_fit::{FitConfig, Fitter};
+/// Front and back views (256 x 256 PNGs in a fresh folder `name`) of
+/// `mesh` with a checker texture.
+fn rendered_views(mesh: &cloth2tex_mesh::Mesh, name: &str) -> Vec<View> {
     use cloth2tex_raster::{render, Material, RenderOptions};
-    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
-    let mesh = t.posed(&[("sleeve_lower".to_string(), 0.75)]).unwrap();
     let (lo, hi) = mesh.bounds();
     let front = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.06);
-    let (dir, texture) = (tmp("pose"), cloth2tex_raster::draw::checker_texture(64, 4));
+    let (dir, texture) = (tmp(name), cloth2tex_raster::draw::checker_texture(64, 4));
     let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
-    let views: Vec<View> = [(front, "front"), (front.flipped(), "back")]
+    [(front, "front"), (front.flipped(), "back")]
         .iter()
         .map(|(cam, name)| {
             let path = dir.join(format!("{name}.png"));
-            render(&mesh, cam, &opts).save(&path).unwrap();
+            render(mesh, cam, &opts).save(&path).unwrap();
             View::load(&path, None, None, &mut |_| {}).unwrap()
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn automatic_scaling_recovers_a_sleeve_pose() {
+    use cloth2tex_fit::{FitConfig, Fitter};
+    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
+    let views = rendered_views(&t.posed(&[("sleeve_lower".to_string(), 0.75)]).unwrap(), "pose");
     let fitter = Fitter::new(FitConfig { steps: 1, texture_size: 64, ..FitConfig::default() });
     let report = fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap().report;
     let pose = &report.pose;
     assert!(pose.get("sleeve_lower").is_some_and(|w| (0.5..=1.0).contains(w)), "pose {pose:?}");
     assert!(!pose.contains_key("sleeve_raise"), "pose {pose:?}");
     assert!(report.scaling_iou.iter().all(|&iou| iou > 0.97), "IoU after scaling {:?}", report.scaling_iou);
+}
+
+#[test]
+fn fitting_twice_gives_the_same_floats() {
+    use cloth2tex_fit::{FitConfig, Fitter};
+    // A skirt with its hem flared: the fit has something to move.
+    let t = Template::builtin("skirt", &BuildOptions { vertices: 1500, ..Default::default() }).unwrap();
+    let target = t.mesh.positions.iter().map(|p| Vec3::new(p.x * (1.2 - 0.4 * p.y), p.y, p.z)).collect();
+    let views = rendered_views(&cloth2tex_mesh::Mesh { positions: target, ..t.mesh.clone() }, "twice");
+    let fitter = Fitter::new(FitConfig { steps: 12, texture_size: 64, ..FitConfig::default() });
+    let [a, b] = [0, 1].map(|_| fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap());
+    assert!(a.mesh.positions.iter().zip(&t.mesh.positions).any(|(p, q)| p.distance(*q) > 1e-3), "the fit moved the mesh");
+    assert!(a.mesh.positions == b.mesh.positions, "fitted vertex positions differ between two runs");
+    assert!(a.texture == b.texture, "recovered textures differ between two runs");
 }

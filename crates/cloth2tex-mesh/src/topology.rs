@@ -1,16 +1,17 @@
 //! Edge structure of a mesh: which faces use each edge, UV islands, and the
 //! seams and openings along the UV panel borders.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 use glam::Vec2;
 
 use crate::mesh::Mesh;
 
 /// For each undirected edge `(min, max)`, the faces using it and whether
-/// they traverse it as `min -> max`.
-pub fn edge_faces(faces: &[[u32; 3]]) -> HashMap<(u32, u32), Vec<(usize, bool)>> {
-    let mut map: HashMap<(u32, u32), Vec<(usize, bool)>> = HashMap::new();
+/// they traverse it as `min -> max`; in edge order, so whatever is built
+/// from it (loss terms summed over edges) comes out the same on every run.
+pub fn edge_faces(faces: &[[u32; 3]]) -> BTreeMap<(u32, u32), Vec<(usize, bool)>> {
+    let mut map: BTreeMap<(u32, u32), Vec<(usize, bool)>> = BTreeMap::new();
     for (f, t) in faces.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);

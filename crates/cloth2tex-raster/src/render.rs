@@ -6,7 +6,7 @@ use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
 
 use crate::camera::Projection;
-use crate::ops::kernels::Bilinear;
+use crate::ops::kernels::{centre_span, Bilinear};
 
 /// Surface colour of a render.
 #[derive(Clone, Copy, Debug)]
@@ -67,12 +67,9 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
             continue;
         }
         let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
-        let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
-        let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
-        let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
-        let y1 = ((hi.y - 0.5).floor() as i64).min(h as i64 - 1);
-        for y in y0 as i64..=y1 {
-            for x in x0 as i64..=x1 {
+        let ((x0, x1), (y0, y1)) = (centre_span(lo.x, hi.x, w), centre_span(lo.y, hi.y, h));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
                 let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
                 let w0 = (b.truncate() - q).perp_dot(c.truncate() - q) / area;
                 let w1 = (c.truncate() - q).perp_dot(a.truncate() - q) / area;

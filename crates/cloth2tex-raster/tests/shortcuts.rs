@@ -2,13 +2,15 @@
 //! found during the z-buffer scan equal those computed afterwards per pixel;
 //! texture lookups that copy the previous pixel's colour (runs at one UV)
 //! equal lookups of each pixel alone; a flat texture gives exactly no UV
-//! gradient (so later backward passes can skip those pixels).
+//! gradient (so later backward passes can skip those pixels); the texture
+//! gradient summed from per-thread accumulators equals a plain scatter;
+//! pixel spans found by integer rounding equal those of `ceil` / `floor`.
 
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
 use cloth2tex_raster::ops::kernels;
 use cloth2tex_raster::{OrthoCamera, Projection};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 #[test]
 fn scan_barycentrics_match_the_per_pixel_ones() {
@@ -58,4 +60,43 @@ fn a_flat_texture_has_no_uv_gradient() {
     assert!(g_uv.iter().all(|&g| g == 0.0), "UV gradient of a flat texture");
     let (total, expected): (f32, f32) = (g_tex.iter().sum(), grad.iter().sum());
     assert!((total - expected).abs() < 1e-3, "texture gradient sums to the output gradient: {total} vs {expected}");
+}
+
+#[test]
+fn texture_gradient_of_thread_accumulators_equals_a_plain_scatter() {
+    let (tw, th, c) = (37, 23, 3);
+    let mut r = SplitMix64(11);
+    let tex: Vec<f32> = (0..tw * th * c).map(|_| r.next_f32()).collect();
+    let n = 20_000;
+    // UVs a little beyond the borders (clamped), a third of the pixels
+    // without gradient (as background under a mask).
+    let uv: Vec<f32> = (0..2 * n).map(|_| r.next_f32() * 1.1 - 0.05).collect();
+    let grad: Vec<f32> = (0..c * n).map(|i| if (i / c) % 3 == 0 { 0.0 } else { r.next_f32() * 2.0 - 1.0 }).collect();
+    let (g_tex, _) = kernels::texture_backward(&tex, tw, th, c, &uv, &grad);
+    let mut plain = vec![0f32; tex.len()];
+    for i in 0..n {
+        let s = kernels::Bilinear::at(Vec2::new(uv[2 * i], uv[2 * i + 1]), tw, th);
+        for (&t, w) in s.texels.iter().zip(s.weights()) {
+            for ch in 0..c {
+                plain[t * c + ch] += w * grad[c * i + ch];
+            }
+        }
+    }
+    assert!(g_tex.iter().filter(|&&g| g != 0.0).count() > tex.len() * 9 / 10, "the pixels reach almost every texel");
+    for (i, (a, b)) in g_tex.iter().zip(&plain).enumerate() {
+        assert!((a - b).abs() < 1e-4 * (1.0 + b.abs()), "texel value {i}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn pixel_spans_round_like_ceil_and_floor() {
+    let mut r = SplitMix64(13);
+    let mut values: Vec<f32> = (0..5000).map(|_| r.next_f32() * 80.0 - 20.0).collect();
+    values.extend([-0.5, 0.0, 0.5, 1.5, 2.0, 59.5, 60.0, 63.5]);
+    for lo in values {
+        let hi = lo + r.next_f32() * 10.0;
+        let first = (lo - 0.5).ceil().max(0.0) as i64;
+        let last = ((hi - 0.5).floor() as i64).min(59);
+        assert_eq!(kernels::centre_span(lo, hi, 60), (first, last), "span of [{lo}, {hi}]");
+    }
 }

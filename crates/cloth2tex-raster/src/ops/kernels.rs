@@ -15,11 +15,23 @@ fn cross(u: Vec2, v: Vec2) -> f32 {
     u.perp_dot(v)
 }
 
+/// The pixels whose centres (at `i + 0.5`) lie in `[lo, hi]`, clipped to
+/// `0..n`: the first and last index (none when first > last). Rounds by
+/// integer conversion: `ceil` and `floor` are library calls on baseline
+/// x86-64.
+#[inline(always)]
+pub fn centre_span(lo: f32, hi: f32, n: usize) -> (i64, i64) {
+    let (a, b) = (lo - 0.5, hi - 0.5);
+    let (ta, tb) = (a.max(0.0) as i64, b as i64);
+    (ta + ((ta as f32) < a) as i64, (tb - ((tb as f32) > b) as i64).min(n as i64 - 1))
+}
+
 /// Splits items `0..n` into one contiguous run per thread. Each run gets a
 /// zeroed accumulator of `len` floats and its part of `out` (the same number
 /// of floats per item, possibly none); `body(item, accumulator, slot)` runs
 /// for each item, and the accumulators' sum is returned (scatter-adds
-/// without locks, per-item outputs in the same pass).
+/// without locks, per-item outputs in the same pass). The runs are summed
+/// in order, so on a given thread count every call gives the same floats.
 fn par_scatter(n: usize, len: usize, out: &mut [f32], body: impl Fn(usize, &mut [f32], &mut [f32]) + Sync) -> Vec<f32> {
     let stride = out.len() / n.max(1);
     let parts = rayon::current_num_threads().max(1);
@@ -40,7 +52,9 @@ fn par_scatter(n: usize, len: usize, out: &mut [f32], body: impl Fn(usize, &mut 
             }
             acc
         })
-        .reduce_with(add_into)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .reduce(add_into)
         .unwrap_or_else(|| vec![0f32; len])
 }
 
@@ -148,10 +162,9 @@ fn raster_scan<const BARY: bool>(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: 
                     continue;
                 }
                 let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
-                let x0 = (lo.x - 0.5).ceil().max(0.0) as i64;
-                let y0 = ((lo.y - 0.5).ceil().max(0.0) as i64).max(row0 as i64);
-                let x1 = ((hi.x - 0.5).floor() as i64).min(w as i64 - 1);
-                let y1 = ((hi.y - 0.5).floor() as i64).min((row0 + rows) as i64 - 1);
+                let (x0, x1) = centre_span(lo.x, hi.x, w);
+                let (y0, y1) = centre_span(lo.y, hi.y, row0 + rows);
+                let y0 = y0.max(row0 as i64);
                 if x0 > x1 || y0 > y1 {
                     continue;
                 }
@@ -548,11 +561,8 @@ fn pixel_box(tri: [Vec2; 3], r: f32, h: usize, w: usize) -> Option<(usize, usize
     if !(lo.is_finite() && hi.is_finite()) || hi.x < 0.0 || hi.y < 0.0 || lo.x > w as f32 || lo.y > h as f32 {
         return None;
     }
-    let x0 = (lo.x - 0.5).ceil().max(0.0) as usize;
-    let y0 = (lo.y - 0.5).ceil().max(0.0) as usize;
-    let x1 = ((hi.x - 0.5).floor().max(0.0) as usize).min(w - 1);
-    let y1 = ((hi.y - 0.5).floor().max(0.0) as usize).min(h - 1);
-    (x0 <= x1 && y0 <= y1).then_some((x0, x1, y0, y1))
+    let ((x0, x1), (y0, y1)) = (centre_span(lo.x, hi.x, w), centre_span(lo.y, hi.y, h));
+    (x0 <= x1 && y0 <= y1).then_some((x0 as usize, x1 as usize, y0 as usize, y1 as usize))
 }
 
 /// Calls `visit(pixel index, signed d^2, edge, t)` for every pixel within
@@ -620,30 +630,20 @@ pub fn saturation_radius(sigma: f32) -> usize {
 }
 
 fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32, skip: &[bool]) -> Vec<f32> {
-    let chunk = faces.len().div_ceil(rayon::current_num_threads().max(1) * 4).max(1);
     let table = SigmoidTable::get();
-    let log_open = faces
-        .par_chunks(chunk)
-        .fold(
-            || vec![0f32; h * w],
-            |mut acc, part| {
-                for t in part {
-                    for_near_pixels(corners(pix, *t), sigma, (h, w), skip, |i, sd, _, _| {
-                        acc[i] += table.log_open(sd / sigma);
-                    });
-                }
-                acc
-            },
-        )
-        .reduce_with(add_into)
-        .unwrap_or_else(|| vec![0f32; h * w]);
+    let log_open = par_scatter(faces.len(), h * w, &mut [], |f, acc, _| {
+        for_near_pixels(corners(pix, faces[f]), sigma, (h, w), skip, |i, sd, _, _| {
+            acc[i] += table.log_open(sd / sigma);
+        });
+    });
     log_open.iter().zip(skip.iter().chain(std::iter::repeat(&false))).map(|(l, &s)| if s { 1.0 } else { 1.0 - l.exp() }).collect()
 }
 
 /// Soft silhouette `A = 1 - prod_f (1 - D_f)` per pixel. Work is face-major:
 /// each face visits only the pixels within its cut-off box (the finest
 /// binning there is), and the product is accumulated as a sum of logs, so
-/// faces split across threads without ordering effects. Pixels deep inside
+/// faces split across threads (each thread sums into its own image, and the
+/// images are added in order: every run gives the same floats). Pixels deep inside
 /// the silhouette ([`saturated_interior`]) are set to 1 without visiting
 /// faces (and get no gradient): there `A` exceeds 0.95 (measured on the
 /// templates: tests/saturation.rs) and its gradient
