@@ -4,6 +4,8 @@
 use glam::Vec2;
 use image::{Rgba, RgbaImage};
 
+use crate::ops::kernels::centre_span;
+
 fn blend(img: &mut RgbaImage, x: i64, y: i64, c: Rgba<u8>, cover: f32) {
     if x < 0 || y < 0 || x >= img.width() as i64 || y >= img.height() as i64 || cover <= 0.0 {
         return;
@@ -24,8 +26,10 @@ pub fn fill_triangle(img: &mut RgbaImage, t: [Vec2; 3], c: Rgba<u8>) {
         return;
     }
     let (lo, hi) = (a.min(b).min(d), a.max(b).max(d));
-    for y in (lo.y - 0.5).ceil().max(0.0) as i64..=((hi.y - 0.5).floor() as i64).min(img.height() as i64 - 1) {
-        for x in (lo.x - 0.5).ceil().max(0.0) as i64..=((hi.x - 0.5).floor() as i64).min(img.width() as i64 - 1) {
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let ((x0, x1), (y0, y1)) = (centre_span(lo.x, hi.x, w), centre_span(lo.y, hi.y, h));
+    for y in y0..=y1 {
+        for x in x0..=x1 {
             let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
             let w0 = (b - q).perp_dot(d - q) / area;
             let w1 = (d - q).perp_dot(a - q) / area;

@@ -643,8 +643,8 @@ fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: 
 /// each face visits only the pixels within its cut-off box (the finest
 /// binning there is), and the product is accumulated as a sum of logs, so
 /// faces split across threads (each thread sums into its own image, and the
-/// images are added in order: every run gives the same floats). Pixels deep inside
-/// the silhouette ([`saturated_interior`]) are set to 1 without visiting
+/// images are added in order: every run gives the same floats). Pixels deep
+/// inside the silhouette ([`saturated_interior`]) are set to 1 without visiting
 /// faces (and get no gradient): there `A` exceeds 0.95 (measured on the
 /// templates: tests/saturation.rs) and its gradient
 /// only reflects the mesh's own internal edges.
