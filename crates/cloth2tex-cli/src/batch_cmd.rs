@@ -64,6 +64,8 @@ struct Outcome {
     iou: Option<[f32; 2]>,
     seconds: f64,
     error: Option<String>,
+    /// Why the fit needs a human look (empty: it does not).
+    review: Vec<String>,
 }
 
 /// Reads the manifest's items (line numbers start at 1, after a CSV header).
@@ -115,11 +117,11 @@ fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
-    let outcome = |status, iou, error| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error };
-    if let Some(iou) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_iou(&t)) {
-        return outcome("skipped", Some(iou), None);
+    let outcome = |status, iou, error, review| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review };
+    if let Some((iou, review)) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_figures(&t)) {
+        return outcome("skipped", Some(iou), None, review);
     }
-    let result = (|| -> Result<[f32; 2]> {
+    let result = (|| -> Result<([f32; 2], Vec<String>)> {
         let template = load_template(item.category.as_deref(), item.template.as_deref(), item.template_landmarks.as_deref())?;
         let d = FitConfig::default();
         let config = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
@@ -132,19 +134,20 @@ fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
             item.back_landmarks.clone(),
         ];
         let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, inpaint, Show { bars: false, warnings: false }))?;
-        Ok(fit.report.iou)
+        Ok((fit.report.iou, fit.report.review.reasons.clone()))
     })();
     match result {
-        Ok(iou) => outcome("done", Some(iou), None),
-        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": "))),
+        Ok((iou, review)) => outcome("done", Some(iou), None, review),
+        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ")), Vec::new()),
     }
 }
 
-/// The IoU of a finished item's report.
-fn done_iou(report: &str) -> Option<[f32; 2]> {
+/// The IoU and review reasons of a finished item's report.
+fn done_figures(report: &str) -> Option<([f32; 2], Vec<String>)> {
     let v: serde_json::Value = serde_json::from_str(report).ok()?;
     let iou = v.get("iou")?;
-    Some([iou.get(0)?.as_f64()? as f32, iou.get(1)?.as_f64()? as f32])
+    let reasons = v.get("review_reasons").and_then(|r| r.as_array()).map_or(Vec::new(), |r| r.iter().filter_map(|x| x.as_str().map(String::from)).collect());
+    Some(([iou.get(0)?.as_f64()? as f32, iou.get(1)?.as_f64()? as f32], reasons))
 }
 
 /// Runs `cloth2tex batch`.
@@ -173,11 +176,13 @@ pub fn run(args: BatchArgs) -> Result<()> {
 }
 
 fn print_table(outcomes: &[Outcome]) {
-    println!("{:<24} {:<8} {:>9} {:>9} {:>8}  error", "item", "status", "IoU front", "IoU back", "seconds");
+    println!("{:<24} {:<8} {:>9} {:>9} {:>8}  error or review", "item", "status", "IoU front", "IoU back", "seconds");
     for o in outcomes {
         let iou = |k: usize| o.iou.map_or("-".into(), |i| format!("{:.3}", i[k]));
-        println!("{:<24} {:<8} {:>9} {:>9} {:>8.1}  {}", o.id, o.status, iou(0), iou(1), o.seconds, o.error.as_deref().unwrap_or(""));
+        let note = o.error.clone().unwrap_or_else(|| if o.review.is_empty() { String::new() } else { format!("REVIEW: {}", o.review.join("; ")) });
+        println!("{:<24} {:<8} {:>9} {:>9} {:>8.1}  {note}", o.id, o.status, iou(0), iou(1), o.seconds);
     }
     let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();
-    println!("{} done, {} skipped, {} failed", count("done"), count("skipped"), count("failed"));
+    let review = outcomes.iter().filter(|o| !o.review.is_empty()).count();
+    println!("{} done, {} skipped, {} failed; {review} need review", count("done"), count("skipped"), count("failed"));
 }

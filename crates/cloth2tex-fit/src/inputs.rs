@@ -56,18 +56,35 @@ impl View {
     /// `warn` receives messages about problems the run can live with.
     pub fn load(image: &Path, mask: Option<&Path>, landmarks: Option<&Path>, warn: &mut dyn FnMut(String)) -> Result<Self, FitError> {
         let photo = open(image)?;
+        let mask_img = mask.map(|m| open(m).map(|i| (i.to_luma8(), m))).transpose()?;
+        let mut view = Self::from_image(photo, image, mask_img.as_ref().map(|(m, p)| (m, *p)), warn)?;
+        if let Some(p) = landmarks {
+            view.landmarks = read_labelme(p, view.image.width(), view.image.height(), warn)?;
+        }
+        Ok(view)
+    }
+
+    /// A view of a decoded photo (named `source` in messages) without
+    /// landmarks; the mask is `mask` (an image and its path, garment > 127)
+    /// if given, else the photo's alpha channel if it has a non-trivial one,
+    /// else automatic segmentation of the photo.
+    pub fn from_image(
+        photo: image::DynamicImage,
+        source: &Path,
+        mask: Option<(&GrayImage, &Path)>,
+        warn: &mut dyn FnMut(String),
+    ) -> Result<Self, FitError> {
         let rgba = photo.to_rgba8();
         let alpha_used = photo.color().has_alpha() && rgba.pixels().any(|p| p[3] < 250);
         let (mask_img, mask_source) = match (alpha_used, mask) {
-            (_, Some(m)) => {
-                let m_img = open(m)?.to_luma8();
+            (_, Some((m_img, m))) => {
                 if m_img.dimensions() != rgba.dimensions() {
                     return Err(FitError::Input(format!(
                         "{}: mask is {}x{} but the photo {} is {}x{}",
                         m.display(),
                         m_img.width(),
                         m_img.height(),
-                        image.display(),
+                        source.display(),
                         rgba.width(),
                         rgba.height()
                     )));
@@ -85,11 +102,11 @@ impl View {
             }
             (false, None) => {
                 let auto = cloth2tex_segment::garment_mask(&photo.to_rgb8(), &cloth2tex_segment::SegmentOptions::default())
-                    .map_err(|e| FitError::Input(format!("{}: no alpha channel and no mask file, and {e} (--front-mask / --back-mask)", image.display())))?;
+                    .map_err(|e| FitError::Input(format!("{}: no alpha channel and no mask file, and {e} (--front-mask / --back-mask)", source.display())))?;
                 (auto, MaskSource::Auto)
             }
         };
-        let src = mask.unwrap_or(image);
+        let src = mask.map_or(source, |(_, p)| p);
         let covered = mask_img.pixels().filter(|p| p[0] > 0).count();
         let total = (mask_img.width() * mask_img.height()) as usize;
         if covered == 0 {
@@ -104,10 +121,6 @@ impl View {
         if on_border {
             warn(format!("{}: the garment touches the image border and may be cut off", src.display()));
         }
-        let landmarks = match landmarks {
-            Some(p) => read_labelme(p, w, h, warn)?,
-            None => BTreeMap::new(),
-        };
         // Transparent pixels show white, as on a catalog page.
         let rgb = if alpha_used {
             RgbImage::from_fn(rgba.width(), rgba.height(), |x, y| {
@@ -118,7 +131,7 @@ impl View {
         } else {
             photo.to_rgb8()
         };
-        Ok(View { image: rgb, mask: mask_img, landmarks, source: image.to_path_buf(), mask_source })
+        Ok(View { image: rgb, mask: mask_img, landmarks: BTreeMap::new(), source: source.to_path_buf(), mask_source })
     }
 }
 

@@ -9,6 +9,7 @@ pub mod frame;
 pub mod inputs;
 pub mod optimize;
 pub mod regions;
+pub mod review;
 pub mod scaling;
 pub mod shard;
 pub mod silhouette;
@@ -194,6 +195,9 @@ pub struct Report {
     pub config: FitConfig,
     /// Warnings raised.
     pub warnings: Vec<String>,
+    /// Checks that do not trust the mask: whether this fit needs a human look, and why.
+    #[serde(flatten)]
+    pub review: review::Review,
 }
 
 /// A finished fit.
@@ -231,6 +235,16 @@ impl Fitter {
     /// A fitter with `config`.
     pub fn new(config: FitConfig) -> Self {
         Fitter { config }
+    }
+
+    /// The checks of [`review`] for `template` on the `front` and `back`
+    /// views, after automatic scaling alone (no silhouette matching): what
+    /// [`Report::review`] of a whole fit would say.
+    pub fn review(&self, template: &Template, front: &View, back: &View) -> review::Review {
+        let views = [front, back];
+        let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
+        let figures = views.map(|v| review::MaskFigures::of(&v.image, &v.mask));
+        review::review(&figures, [scaled.cameras[0].1, scaled.cameras[1].1])
     }
 
     /// Fits `template` to the `front` and `back` views.
@@ -277,20 +291,15 @@ impl Fitter {
                 warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name), events);
             }
         }
-        let mut frames: Vec<frame::WorkFrame> = views.iter().map(|v| frame::WorkFrame::around(&v.mask, cfg.work_size, FRAME_MARGIN)).collect();
-        let mut scaled = scale_template(template, &views, &frames, events);
-        // The silhouette term sees only the working frame: where the scaled
-        // template reaches beyond it (an artist's long T-shirt on a cropped
-        // one), widen the frame to hold it and scale again in that frame.
-        let wider: Vec<frame::WorkFrame> =
-            frames.iter().zip(&scaled.cameras).map(|(f, (cam, _))| f.holding(&scaled.template.mesh, cam, FRAME_MARGIN)).collect();
-        if wider != frames {
-            frames = wider;
-            scaled = scale_template(template, &views, &frames, events);
-        }
+        let (frames, scaled) = scale_in_frames(template, &views, cfg.work_size, events);
         let Scaled { aspect, pose, template: stretched, cameras: cams, prepared } = scaled;
         let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
+        let figures = views.map(|v| review::MaskFigures::of(&v.image, &v.mask));
+        let review = review::review(&figures, scaling_iou);
+        for reason in &review.reasons {
+            warn(format!("needs review: {reason}"), events);
+        }
         let targets: Vec<silhouette::ViewTarget> = prepared
             .into_iter()
             .zip(&cams)
@@ -368,6 +377,7 @@ impl Fitter {
             losses: fitted.losses,
             config: cfg.clone(),
             warnings,
+            review,
         };
         Ok(Fit { mesh, texture, observed, cameras, renders, landmarks, report })
     }
@@ -388,6 +398,23 @@ struct Scaled {
     cameras: Vec<(OrthoCamera, f32)>,
     /// Per view, the working mask and the landmarks (vertex, working pixel).
     prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)>,
+}
+
+/// Automatic scaling in the views' working frames (`work_size` pixels on
+/// the longer side). The silhouette term sees only the working frame: where
+/// the scaled template reaches beyond it (an artist's long T-shirt on a
+/// cropped one), the frame is widened to hold it and the scaling runs again
+/// in that frame.
+fn scale_in_frames(template: &Template, views: &[&View; 2], work_size: u32, events: &mut dyn FnMut(Event)) -> (Vec<frame::WorkFrame>, Scaled) {
+    let frames: Vec<frame::WorkFrame> = views.iter().map(|v| frame::WorkFrame::around(&v.mask, work_size, FRAME_MARGIN)).collect();
+    let scaled = scale_template(template, views, &frames, events);
+    let wider: Vec<frame::WorkFrame> =
+        frames.iter().zip(&scaled.cameras).map(|(f, (cam, _))| f.holding(&scaled.template.mesh, cam, FRAME_MARGIN)).collect();
+    if wider == frames {
+        return (frames, scaled);
+    }
+    let scaled = scale_template(template, views, &wider, events);
+    (wider, scaled)
 }
 
 /// A candidate of automatic scaling and its score (both views' IoU, less

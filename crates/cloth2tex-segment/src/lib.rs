@@ -47,31 +47,144 @@ const SHADOW_TOLERANCE: u8 = 20;
 /// Share of the low-tolerance garment area the shadow tolerance must keep.
 const KEEP_SHARE: f32 = 0.85;
 
-/// The garment mask (255 = garment) of a product photo.
+/// Share of it that the garment clear of darkened, smooth background (a
+/// soft shadow) must keep: shadows can be large, but a light garment that
+/// the shadow test swallows loses most of itself.
+const SHADOW_KEEP_SHARE: f32 = 0.5;
+
+/// Most frames, panels and inner grounds peeled off one inside another.
+const MAX_DEPTH: u32 = 3;
+
+/// Least share of its box a foreground region must fill to be a panel
+/// (an inner ground inside a frame) rather than a garment ...
+const PANEL_FILL: f32 = 0.9;
+
+/// ... with each edge of its box at least this full ...
+const PANEL_EDGE: f32 = 0.95;
+
+/// ... and its box at least this share of the image.
+const PANEL_SHARE: f32 = 0.15;
+
+/// Radius (a share of the image's shorter side) of the opening that
+/// detaches text and logos from a panel before its box is measured.
+const PANEL_OPENING: f32 = 0.03;
+
+/// The garment mask (255 = garment) of a product photo. A coloured frame or
+/// a banner around an inner ground is peeled off: where what lies inside the
+/// outer background is a filled rectangle, the garment is looked for inside
+/// it, against that inner ground (up to [`MAX_DEPTH`] times).
 pub fn garment_mask(image: &RgbImage, opts: &SegmentOptions) -> Result<GrayImage, SegmentError> {
+    let (w, h) = image.dimensions();
+    let garment = garment_in(image, opts, 0)?;
+    Ok(GrayImage::from_fn(w, h, |x, y| Luma([if garment[(y * w + x) as usize] { 255 } else { 0 }])))
+}
+
+/// The garment in `image` (row-major), peeling panels below `MAX_DEPTH`.
+fn garment_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<Vec<bool>, SegmentError> {
     let (w, h) = image.dimensions();
     let bg = Background::from_border(image);
     if bg.plain_share < opts.min_plain_border {
         return Err(SegmentError::NotPlain(100.0 * bg.plain_share));
     }
     let garment = match opts.tolerance {
-        Some(t) => segment(image, &Background { tolerance: t, ..bg }, opts)?,
+        Some(t) => segment(image, &bg.with_tolerance(t), false, opts)?,
         None => {
-            let low = segment(image, &bg, opts)?;
+            // The garment at the border's own tolerance; then, preferred where
+            // they keep enough of it, the garment clear of soft shadows and
+            // edge halos (a white garment on white loses much to them).
+            let low = segment(image, &bg, false, opts)?;
             let area = |m: &[bool]| m.iter().filter(|&&b| b).count() as f32;
-            match segment(image, &Background { tolerance: bg.tolerance.max(SHADOW_TOLERANCE), ..bg }, opts) {
-                Ok(high) if area(&high) >= KEEP_SHARE * area(&low) => high,
-                _ => low,
-            }
+            let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
+            let plain = segment(image, &high, false, opts).ok().filter(|m| area(m) >= KEEP_SHARE * area(&low));
+            let shadowless = segment(image, &high, true, opts)
+                .ok()
+                .filter(|m| area(m) >= SHADOW_KEEP_SHARE * area(&low) && shadow_like(m, plain.as_ref().unwrap_or(&low), w, h));
+            shadowless.or(plain).unwrap_or(low)
         }
     };
-    Ok(GrayImage::from_fn(w, h, |x, y| Luma([if garment[(y * w + x) as usize] { 255 } else { 0 }])))
+    if depth < MAX_DEPTH {
+        if let Some((x0, y0, x1, y1)) = panel(&garment, w, h) {
+            // Inside the panel, clear of its edge's JPEG ringing.
+            let inset = inset(w, h);
+            let (cx, cy, cw, ch) = (x0 + inset, y0 + inset, (x1 - x0).saturating_sub(2 * inset), (y1 - y0).saturating_sub(2 * inset));
+            if cw >= 16 && ch >= 16 {
+                let crop = image::imageops::crop_imm(image, cx, cy, cw, ch).to_image();
+                if let Ok(inner) = garment_in(&crop, opts, depth + 1) {
+                    let mut out = vec![false; (w * h) as usize];
+                    for (i, &g) in inner.iter().enumerate() {
+                        let (x, y) = (cx + i as u32 % cw, cy + i as u32 / cw);
+                        out[(y * w + x) as usize] = g;
+                    }
+                    return Ok(out);
+                }
+            }
+        }
+    }
+    Ok(garment)
 }
 
-/// The garment as a row-major boolean mask, for one background tolerance.
-fn segment(image: &RgbImage, bg: &Background, opts: &SegmentOptions) -> Result<Vec<bool>, SegmentError> {
+/// How far (a share of the image's longer side) a soft shadow reaches
+/// beyond the garment's outline.
+const SHADOW_REACH: f32 = 0.1;
+
+/// Whether what `kept` leaves out of `fuller` lies along `kept`'s outline,
+/// as a shadow beside a garment does (within [`SHADOW_REACH`]), rather than
+/// being a broad part of a light garment that the shadow test took.
+fn shadow_like(kept: &[bool], fuller: &[bool], w: u32, h: u32) -> bool {
+    let reach = (SHADOW_REACH * w.max(h) as f32).ceil() as u32;
+    let near = morphology::dilate(kept, w, h, reach);
+    let removed = kept.iter().zip(fuller).filter(|(k, f)| **f && !**k).count();
+    let far = kept.iter().zip(fuller).zip(&near).filter(|((k, f), n)| **f && !**k && !**n).count();
+    far as f32 <= 0.05 * removed.max(1) as f32
+}
+
+/// How far inside a panel's box its edges are measured and its inner ground
+/// cropped: clear of JPEG's ringing, which reaches a chroma block (16 pixels).
+fn inset(w: u32, h: u32) -> u32 {
+    (w.min(h) / 50).max(8)
+}
+
+/// The box (x0, y0, x1, y1; exclusive ends) of `mask` if it is a panel: a
+/// large, filled rectangle whose four box edges are full (a garment's box
+/// is never full along all four: necklines, sleeves, legs, hems).
+fn panel(mask: &[bool], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+    if (mask.iter().filter(|&&m| m).count() as f32) < PANEL_FILL * PANEL_SHARE * (w * h) as f32 {
+        return None;
+    }
+    // Text or a logo touching the panel would widen its box: open them away.
+    let radius = (PANEL_OPENING * w.min(h) as f32).ceil() as u32;
+    let mask = morphology::open(mask, w, h, radius);
+    let at = |x: u32, y: u32| mask[(y * w + x) as usize];
+    let (mut x0, mut y0, mut x1, mut y1, mut area) = (u32::MAX, u32::MAX, 0, 0, 0usize);
+    for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        (x0, y0, x1, y1, area) = (x0.min(x), y0.min(y), x1.max(x + 1), y1.max(y + 1), area + 1);
+    }
+    let (bw, bh) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+    let d = inset(w, h);
+    if area == 0 || bw <= 2 * d || bh <= 2 * d {
+        return None;
+    }
+    // The edges a little inside the box: JPEG ringing frays the outermost ones.
+    let full = |n: usize, len: u32| n as f32 >= PANEL_EDGE * len as f32;
+    let edges = full((x0..x1).filter(|&x| at(x, y0 + d)).count(), bw)
+        && full((x0..x1).filter(|&x| at(x, y1 - 1 - d)).count(), bw)
+        && full((y0..y1).filter(|&y| at(x0 + d, y)).count(), bh)
+        && full((y0..y1).filter(|&y| at(x1 - 1 - d, y)).count(), bh);
+    let fill = area as f32 / (bw * bh) as f32;
+    (edges && fill >= PANEL_FILL && (bw * bh) as f32 >= PANEL_SHARE * (w * h) as f32).then_some((x0, y0, x1, y1))
+}
+
+/// The garment as a row-major boolean mask, for one background tolerance
+/// (and, with `shadows`, through soft shadows too).
+fn segment(image: &RgbImage, bg: &Background, shadows: bool, opts: &SegmentOptions) -> Result<Vec<bool>, SegmentError> {
     let (w, h) = image.dimensions();
-    let mut fg = regions::not_reachable_from_border(w, h, |i| bg.matches(image.as_raw(), i));
+    let background = bg.matches_all(image.as_raw(), shadows);
+    // Seeded from the plain background in the whole ring it was estimated
+    // from, so a frayed outermost row (a cropped panel's edge) does not stop
+    // the flood, and shadows are entered only from the ground beside them.
+    let plain = if shadows { bg.matches_all(image.as_raw(), false) } else { background.clone() };
+    let mut fg = regions::not_reachable_from_ring(w, h, background::RING, |i| plain[i], |i| background[i]);
     regions::clear_border_bands(&mut fg, w, h, 0.9);
     let opened = morphology::open(&fg, w, h, opts.open_radius);
     let mut garment = regions::largest_component(&opened, w, h).ok_or(SegmentError::Empty)?;
@@ -123,6 +236,36 @@ mod tests {
         let img = RgbImage::from_fn(w, h, |x, y| if (20..60).contains(&x) && (15..70).contains(&y) { Rgb([244, 243, 241]) } else { Rgb([251, 251, 251]) });
         let mask = garment_mask(&img, &SegmentOptions::default()).unwrap();
         assert_eq!(mask.as_raw().iter().filter(|&&v| v > 127).count(), 40 * 55);
+    }
+
+    #[test]
+    fn a_frame_around_a_white_ground_is_peeled_off() {
+        // An orange 10-pixel frame, a grey banner inside it along the top,
+        // a white ground with a vertical gradient, and the blob on it.
+        let (img, truth) = catalog_like();
+        let (w, h) = img.dimensions();
+        let framed = RgbImage::from_fn(w + 40, h + 50, |x, y| {
+            if x < 10 || y < 10 || x >= w + 30 || y >= h + 40 {
+                Rgb([240, 120, 20])
+            } else if y < 22 {
+                Rgb([90, 90, 100])
+            } else if (20..w + 20).contains(&x) && (30..h + 30).contains(&y) && truth[((y - 30) * w + x - 20) as usize] {
+                *img.get_pixel(x - 20, y - 30)
+            } else {
+                Rgb([250 - (y / 8) as u8; 3])
+            }
+        });
+        let mask = garment_mask(&framed, &SegmentOptions::default()).unwrap();
+        let got: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
+        let want: Vec<bool> = (0..framed.width() * framed.height())
+            .map(|i| {
+                let (x, y) = (i % framed.width(), i / framed.width());
+                (20..w + 20).contains(&x) && (30..h + 30).contains(&y) && truth[((y - 30) * w + x - 20) as usize]
+            })
+            .collect();
+        let inter = got.iter().zip(&want).filter(|(a, b)| **a && **b).count();
+        let union = got.iter().zip(&want).filter(|(a, b)| **a || **b).count();
+        assert!(inter as f32 / union as f32 > 0.97, "IoU {}", inter as f32 / union as f32);
     }
 
     #[test]

@@ -8,12 +8,6 @@ fn neighbours(i: usize, w: u32, h: u32) -> impl Iterator<Item = usize> {
     [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)].into_iter().flatten()
 }
 
-fn is_border(i: usize, w: u32, h: u32) -> bool {
-    let (w, h) = (w as usize, h as usize);
-    let (x, y) = (i % w, i / w);
-    x == 0 || y == 0 || x + 1 == w || y + 1 == h
-}
-
 /// Flood fill from `seeds` through pixels where `pass` holds; returns the reached set.
 fn flood(w: u32, h: u32, seeds: impl Iterator<Item = usize>, pass: impl Fn(usize) -> bool) -> Vec<bool> {
     let mut seen = vec![false; (w * h) as usize];
@@ -35,13 +29,23 @@ fn flood(w: u32, h: u32, seeds: impl Iterator<Item = usize>, pass: impl Fn(usize
     seen
 }
 
-fn border_pixels(w: u32, h: u32) -> impl Iterator<Item = usize> {
-    (0..(w * h) as usize).filter(move |&i| is_border(i, w, h))
+/// Pixels within `ring` pixels of the image border.
+fn ring_pixels(w: u32, h: u32, ring: u32) -> impl Iterator<Item = usize> {
+    (0..(w * h) as usize).filter(move |&i| {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        x < ring || y < ring || x + ring >= w || y + ring >= h
+    })
 }
 
 /// Pixels NOT reachable from the image border through pixels where `background` holds.
 pub fn not_reachable_from_border(w: u32, h: u32, background: impl Fn(usize) -> bool) -> Vec<bool> {
-    flood(w, h, border_pixels(w, h), background).into_iter().map(|b| !b).collect()
+    not_reachable_from_ring(w, h, 1, |_| true, background)
+}
+
+/// Pixels NOT reachable through pixels where `background` holds from the
+/// pixels of the outer `ring` where `seed` holds.
+pub fn not_reachable_from_ring(w: u32, h: u32, ring: u32, seed: impl Fn(usize) -> bool, background: impl Fn(usize) -> bool) -> Vec<bool> {
+    flood(w, h, ring_pixels(w, h, ring).filter(|&i| seed(i)), background).into_iter().map(|b| !b).collect()
 }
 
 /// Clears bands of rows (from the top and bottom) and columns (from the

@@ -4,6 +4,7 @@
 //! `uv_mask.png`, `cameras.json`, landmark JSONs) and rendered with the
 //! built-in renderer into `front.png` / `back.png`.
 
+pub mod marketplace;
 mod pattern;
 
 use std::collections::BTreeMap;

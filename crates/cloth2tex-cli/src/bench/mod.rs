@@ -3,6 +3,7 @@
 pub mod fit;
 mod inpaint;
 mod raster;
+mod segment;
 mod synthetic;
 
 use std::time::Instant;
@@ -28,6 +29,29 @@ pub enum BenchCommand {
     /// Fit every pair of a catalog folder from the bare photos (automatic
     /// masks and landmarks) and score masks, landmarks and fits against the hand-made ones.
     Auto(CatalogArgs),
+    /// Score automatic masks and the review checks on a catalog's own photos
+    /// and on marketplace-style composites of its garments (frames, banners,
+    /// price strips, logos, tinted and gradient grounds, shadows, JPEG).
+    Segment {
+        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
+        #[arg(long, default_value = "../shared/catalog")]
+        catalog: std::path::PathBuf,
+        /// Composites per pair (the background kinds in turn).
+        #[arg(long, default_value_t = 6)]
+        per_pair: usize,
+        /// Seed of the composites.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Keep each photo, true mask and automatic mask under this folder.
+        #[arg(long)]
+        keep: Option<std::path::PathBuf>,
+        /// Score the masks only: no review (its automatic scaling takes about 3 s per pair).
+        #[arg(long)]
+        masks_only: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fit renders of random template variants with a known texture and score the recovered texture (SSIM, PSNR).
     Synthetic {
         /// Templates, comma separated, or `all`.
@@ -171,6 +195,27 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                 println!("{}", serde_json::json!({"samples": rows, "mean_ssim": ssim, "mean_psnr": psnr}));
             } else {
                 println!("mean over {} samples: SSIM {ssim:.3} (target 0.85), PSNR {psnr:.2} dB (target 24)", rows.len());
+            }
+            Ok(())
+        }
+        BenchCommand::Segment { catalog, per_pair, seed, keep, masks_only, json } => {
+            let rows = segment::run(&catalog, per_pair, seed, keep.as_deref(), !masks_only, |r| {
+                if !json {
+                    let flag = if r.review { format!("REVIEW: {}", r.reasons.join("; ")) } else { "ok".into() };
+                    println!("{:<28} {:<26} mask IoU {:.3} {:.3}  {:.2} s  {flag}", r.pair, r.kind, r.mask_iou[0], r.mask_iou[1], r.seconds);
+                }
+            })?;
+            let sets = [("catalog", segment::summary(rows.iter().filter(|r| r.kind == "catalog"))), ("composite", segment::summary(rows.iter().filter(|r| r.kind != "catalog")))];
+            if json {
+                println!("{}", serde_json::json!({"rows": rows, "catalog": sets[0].1, "composite": sets[1].1}));
+            } else {
+                for (name, s) in &sets {
+                    println!(
+                        "{name}: {} pairs, mask IoU mean {:.3} min {:.3} (target 0.95 mean on composites); {} photos below 0.8, {} of them flagged; \
+                         {} of {} right pairs (both >= 0.9) flagged; {:.2} s per pair (target 1 s)",
+                        s.pairs, s.mean_mask_iou, s.min_mask_iou, s.wrong, s.wrong_flagged, s.right_flagged, s.right, s.mean_seconds
+                    );
+                }
             }
             Ok(())
         }
