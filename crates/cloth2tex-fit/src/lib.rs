@@ -243,8 +243,7 @@ impl Fitter {
     pub fn review(&self, template: &Template, front: &View, back: &View) -> review::Review {
         let views = [front, back];
         let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
-        let figures = views.map(|v| review::MaskFigures::of(&v.image, &v.mask));
-        review::review(&figures, [scaled.cameras[0].1, scaled.cameras[1].1])
+        review::review_views(views, [scaled.cameras[0].1, scaled.cameras[1].1])
     }
 
     /// Fits `template` to the `front` and `back` views.
@@ -295,8 +294,7 @@ impl Fitter {
         let Scaled { aspect, pose, template: stretched, cameras: cams, prepared } = scaled;
         let template = &stretched;
         let scaling_iou = [cams[0].1, cams[1].1];
-        let figures = views.map(|v| review::MaskFigures::of(&v.image, &v.mask));
-        let review = review::review(&figures, scaling_iou);
+        let review = review::review_views(views, scaling_iou);
         for reason in &review.reasons {
             warn(format!("needs review: {reason}"), events);
         }

@@ -62,14 +62,8 @@ impl MaskFigures {
     pub fn of(photo: &RgbImage, mask: &GrayImage) -> Self {
         let (w, h) = mask.dimensions();
         let on = |x: u32, y: u32| mask.get_pixel(x, y)[0] > 127;
-        let mut area = 0usize;
-        let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
-        for (x, y, p) in mask.enumerate_pixels() {
-            if p[0] > 127 {
-                area += 1;
-                (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x + 1), y1.max(y + 1));
-            }
-        }
+        let area = mask.pixels().filter(|p| p[0] > 127).count();
+        let (x0, y0, x1, y1) = crate::scaling::mask_box(mask);
         let run = |n: usize, len: u32| n as f32 > BORDER_RUN * len as f32;
         let sides = [
             run((0..w).filter(|&x| on(x, 0)).count(), w),
@@ -78,8 +72,8 @@ impl MaskFigures {
             run((0..h).filter(|&y| on(w - 1, y)).count(), h),
         ];
         let total = (w * h) as f32;
-        let box_area = if area == 0 { 1.0 } else { ((x1 - x0) * (y1 - y0)) as f32 };
-        let ring = border_colour(photo);
+        let box_area = if area == 0 { 1.0 } else { (x1 - x0) * (y1 - y0) };
+        let ring = cloth2tex_segment::border_colour(photo);
         let background = photo
             .pixels()
             .zip(mask.pixels())
@@ -91,7 +85,7 @@ impl MaskFigures {
             box_fill: area as f32 / box_area,
             box_share: box_area / total,
             background_share: background as f32 / area.max(1) as f32,
-            box_aspect: if area == 0 { 1.0 } else { (y1 - y0) as f32 / (x1 - x0) as f32 },
+            box_aspect: if area == 0 { 1.0 } else { (y1 - y0) / (x1 - x0) },
         }
     }
 
@@ -117,16 +111,10 @@ impl MaskFigures {
     }
 }
 
-/// The colour of the photo's outer 3-pixel ring (per-channel median).
-fn border_colour(photo: &RgbImage) -> [u8; 3] {
-    let (w, h) = photo.dimensions();
-    let ring: Vec<[u8; 3]> =
-        photo.enumerate_pixels().filter(|(x, y, _)| *x < 3 || *y < 3 || *x + 3 >= w || *y + 3 >= h).map(|(_, _, p)| p.0).collect();
-    std::array::from_fn(|c| {
-        let mut v: Vec<u8> = ring.iter().map(|p| p[c]).collect();
-        v.sort_unstable();
-        v.get(v.len() / 2).copied().unwrap_or(255)
-    })
+/// The review of a fit of both `views` (front, back), given the scaled
+/// template's IoU with each mask.
+pub fn review_views(views: [&crate::View; 2], scaling_iou: [f32; 2]) -> Review {
+    review(&views.map(|v| MaskFigures::of(&v.image, &v.mask)), scaling_iou)
 }
 
 /// The review of a fit from both views' mask figures and the scaled

@@ -77,36 +77,58 @@ fn least_squares(rows: &[[f32; TERMS]], values: &[f32]) -> [f32; TERMS] {
     std::array::from_fn(|i| (a[i][TERMS] / a[i][i]) as f32)
 }
 
+/// Whether pixel (x, y) of a `w` x `h` image lies within `ring` pixels of its border.
+pub(crate) fn in_ring(x: u32, y: u32, w: u32, h: u32, ring: u32) -> bool {
+    x < ring || y < ring || x + ring >= w || y + ring >= h
+}
+
+/// The pixels of the outer [`RING`] of `image`, with their positions.
+fn ring_pixels(image: &image::RgbImage) -> impl Iterator<Item = (u32, u32, [u8; 3])> + '_ {
+    let (w, h) = image.dimensions();
+    image.enumerate_pixels().filter(move |(x, y, _)| in_ring(*x, *y, w, h, RING)).map(|(x, y, p)| (x, y, p.0))
+}
+
+/// The per-channel median of `pixels`.
+fn median_colour(pixels: &[[u8; 3]]) -> [u8; 3] {
+    std::array::from_fn(|c| {
+        let mut v: Vec<u8> = pixels.iter().map(|p| p[c]).collect();
+        v.sort_unstable();
+        v[v.len() / 2]
+    })
+}
+
+/// The colour of a plain ground: the per-channel median of the outer
+/// [`RING`] of `image` (where the robust fit of [`Background`] starts).
+pub fn border_colour(image: &image::RgbImage) -> [u8; 3] {
+    median_colour(&ring_pixels(image).map(|(_, _, p)| p).collect::<Vec<_>>())
+}
+
+/// The distance below which a ring pixel counts as fitting the model: 2.5
+/// median distances, at least 6 levels.
+fn inlier_limit(median_distance: f32) -> f32 {
+    (2.5 * median_distance).max(6.0)
+}
+
 impl Background {
     /// Estimates the background from the outer ring of `image`.
     pub fn from_border(image: &image::RgbImage) -> Self {
-        Self::from_ring(image, RING)
-    }
-
-    /// Estimates the background from the outer `ring` pixels of `image`.
-    fn from_ring(image: &image::RgbImage, ring: u32) -> Self {
         let (w, h) = image.dimensions();
         let size = (w, h);
-        let mut rows = Vec::new();
-        let mut pixels = Vec::new();
-        for (x, y, p) in image.enumerate_pixels() {
-            if x < ring || y < ring || x + ring >= w || y + ring >= h {
-                rows.push(terms(Self::coord(x, w), Self::coord(y, h)));
-                pixels.push(p.0);
-            }
-        }
+        let (rows, pixels): (Vec<[f32; TERMS]>, Vec<[u8; 3]>) =
+            ring_pixels(image).map(|(x, y, p)| (terms(Self::coord(x, w), Self::coord(y, h)), p)).unzip();
         // Start from the median colour; then fit the quadratic to the ring
         // pixels near the current model, a few times over.
+        let start = median_colour(&pixels);
         let mut model = [[0f32; TERMS]; 3];
         for (c, m) in model.iter_mut().enumerate() {
-            m[0] = median(pixels.iter().map(|p| p[c] as f32).collect());
+            m[0] = start[c] as f32;
         }
         let dist = |model: &[[f32; TERMS]; 3], r: &[f32; TERMS], p: &[u8; 3]| {
             (0..3).map(|c| (p[c] as f32 - dot(&model[c], r)).abs()).fold(0f32, f32::max)
         };
         for _ in 0..ROUNDS {
             let d: Vec<f32> = rows.iter().zip(&pixels).map(|(r, p)| dist(&model, r, p)).collect();
-            let keep = (2.5 * median(d.clone())).max(6.0);
+            let keep = inlier_limit(median(d.clone()));
             let inliers: Vec<usize> = (0..d.len()).filter(|&i| d[i] <= keep).collect();
             if inliers.len() < 4 * TERMS {
                 break;
@@ -120,7 +142,7 @@ impl Background {
         // model (JPEG, texture of the ground), within bounds.
         let mut d: Vec<f32> = rows.iter().zip(&pixels).map(|(r, p)| dist(&model, r, p)).collect();
         d.sort_unstable_by(f32::total_cmp);
-        let keep = (2.5 * d[d.len() / 2]).max(6.0);
+        let keep = inlier_limit(d[d.len() / 2]);
         let fitting: Vec<f32> = d.iter().copied().filter(|&x| x <= keep).collect();
         let noise = fitting[(fitting.len() * 95 / 100).min(fitting.len() - 1)];
         let tolerance = (2.0 * noise + 3.0).clamp(3.0, 40.0) as u8;
@@ -144,14 +166,25 @@ impl Background {
         Background { tolerance, ..*self }
     }
 
-    /// Per pixel of a packed RGB buffer of the fitted size, whether it looks
-    /// like background; with `shadows`, also whether it looks like the
-    /// background in shadow: the same colour darkened by a common factor
-    /// down to [`DARKEST_SHADOW`], and smooth (no neighbour differs by more
-    /// than [`SHADOW_STEP`]), as a soft shadow is and a garment's edge is not.
-    pub fn matches_all(&self, rgb: &[u8], shadows: bool) -> Vec<bool> {
+    /// Per pixel of a packed RGB buffer of the fitted size, whether it looks like background.
+    pub fn matches_all(&self, rgb: &[u8]) -> Vec<bool> {
         let (w, h) = self.size;
         let t = self.tolerance as f32;
+        (0..(w * h) as usize)
+            .map(|i| {
+                let m = self.at(i as u32 % w, i as u32 / w);
+                (0..3).all(|c| (rgb[3 * i + c] as f32 - m[c]).abs() <= t)
+            })
+            .collect()
+    }
+
+    /// Per pixel of a packed RGB buffer of the fitted size that is not
+    /// `background` already, whether it looks like the background in shadow:
+    /// the same colour darkened by a common factor down to
+    /// [`DARKEST_SHADOW`], and smooth (no neighbour differs by more than
+    /// [`SHADOW_STEP`]), as a soft shadow is and a garment's edge is not.
+    pub fn shadows(&self, rgb: &[u8], background: &[bool]) -> Vec<bool> {
+        let (w, h) = self.size;
         let smooth = |i: usize| {
             let (x, y) = (i as u32 % w, i as u32 / w);
             let near = [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w as usize), (y + 1 < h).then(|| i + w as usize)];
@@ -159,14 +192,11 @@ impl Background {
         };
         (0..(w * h) as usize)
             .map(|i| {
-                let m = self.at(i as u32 % w, i as u32 / w);
-                let p: [f32; 3] = std::array::from_fn(|c| rgb[3 * i + c] as f32);
-                if (0..3).all(|c| (p[c] - m[c]).abs() <= t) {
-                    return true;
-                }
-                if !shadows {
+                if background[i] {
                     return false;
                 }
+                let m = self.at(i as u32 % w, i as u32 / w);
+                let p: [f32; 3] = std::array::from_fn(|c| rgb[3 * i + c] as f32);
                 let k = (p[0] + p[1] + p[2]) / (m[0] + m[1] + m[2]).max(1.0);
                 (DARKEST_SHADOW..1.0).contains(&k) && (0..3).all(|c| (p[c] - k * m[c]).abs() <= 3.0 + SHADOW_TINT * m[c]) && smooth(i)
             })

@@ -10,7 +10,7 @@ mod regions;
 
 use image::{GrayImage, Luma, RgbImage};
 
-pub use background::Background;
+pub use background::{border_colour, Background};
 
 /// Why a photo cannot be segmented.
 #[derive(Debug, thiserror::Error)]
@@ -86,17 +86,19 @@ fn garment_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<Vec
     if bg.plain_share < opts.min_plain_border {
         return Err(SegmentError::NotPlain(100.0 * bg.plain_share));
     }
+    let raw = image.as_raw();
     let garment = match opts.tolerance {
-        Some(t) => segment(image, &bg.with_tolerance(t), false, opts)?,
+        Some(t) => segment(image, &bg.with_tolerance(t).matches_all(raw), None, opts)?,
         None => {
             // The garment at the border's own tolerance; then, preferred where
             // they keep enough of it, the garment clear of soft shadows and
             // edge halos (a white garment on white loses much to them).
-            let low = segment(image, &bg, false, opts)?;
+            let low = segment(image, &bg.matches_all(raw), None, opts)?;
             let area = |m: &[bool]| m.iter().filter(|&&b| b).count() as f32;
             let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
-            let plain = segment(image, &high, false, opts).ok().filter(|m| area(m) >= KEEP_SHARE * area(&low));
-            let shadowless = segment(image, &high, true, opts)
+            let high_background = high.matches_all(raw);
+            let plain = segment(image, &high_background, None, opts).ok().filter(|m| area(m) >= KEEP_SHARE * area(&low));
+            let shadowless = segment(image, &high_background, Some(&high.shadows(raw, &high_background)), opts)
                 .ok()
                 .filter(|m| area(m) >= SHADOW_KEEP_SHARE * area(&low) && shadow_like(m, plain.as_ref().unwrap_or(&low), w, h));
             shadowless.or(plain).unwrap_or(low)
@@ -175,16 +177,16 @@ fn panel(mask: &[bool], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
     (edges && fill >= PANEL_FILL && (bw * bh) as f32 >= PANEL_SHARE * (w * h) as f32).then_some((x0, y0, x1, y1))
 }
 
-/// The garment as a row-major boolean mask, for one background tolerance
-/// (and, with `shadows`, through soft shadows too).
-fn segment(image: &RgbImage, bg: &Background, shadows: bool, opts: &SegmentOptions) -> Result<Vec<bool>, SegmentError> {
+/// The garment as a row-major boolean mask, given which pixels look like
+/// `background` (and, where given, which look like it in `shadow`, which
+/// the flood crosses too).
+fn segment(image: &RgbImage, background: &[bool], shadow: Option<&[bool]>, opts: &SegmentOptions) -> Result<Vec<bool>, SegmentError> {
     let (w, h) = image.dimensions();
-    let background = bg.matches_all(image.as_raw(), shadows);
     // Seeded from the plain background in the whole ring it was estimated
     // from, so a frayed outermost row (a cropped panel's edge) does not stop
     // the flood, and shadows are entered only from the ground beside them.
-    let plain = if shadows { bg.matches_all(image.as_raw(), false) } else { background.clone() };
-    let mut fg = regions::not_reachable_from_ring(w, h, background::RING, |i| plain[i], |i| background[i]);
+    let pass = |i: usize| background[i] || shadow.is_some_and(|s| s[i]);
+    let mut fg = regions::not_reachable_from_ring(w, h, background::RING, |i| background[i], pass);
     regions::clear_border_bands(&mut fg, w, h, 0.9);
     let opened = morphology::open(&fg, w, h, opts.open_radius);
     let mut garment = regions::largest_component(&opened, w, h).ok_or(SegmentError::Empty)?;

@@ -31,10 +31,7 @@ fn flood(w: u32, h: u32, seeds: impl Iterator<Item = usize>, pass: impl Fn(usize
 
 /// Pixels within `ring` pixels of the image border.
 fn ring_pixels(w: u32, h: u32, ring: u32) -> impl Iterator<Item = usize> {
-    (0..(w * h) as usize).filter(move |&i| {
-        let (x, y) = (i as u32 % w, i as u32 / w);
-        x < ring || y < ring || x + ring >= w || y + ring >= h
-    })
+    (0..(w * h) as usize).filter(move |&i| crate::background::in_ring(i as u32 % w, i as u32 / w, w, h, ring))
 }
 
 /// Pixels NOT reachable from the image border through pixels where `background` holds.
