@@ -95,6 +95,27 @@ fn bad_fit_input_fails_cleanly() {
 }
 
 #[test]
+fn out_of_range_options_are_refused() {
+    let dir = tmp("ranges");
+    let out_dir = dir.join("out");
+    let o = out_dir.to_str().unwrap();
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--steps", "99999999999"]), &["number of steps", "0..=20000"]);
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--texture-size", "100000"]), &["texture size", "16..=4096"]);
+    // The argument parser's refusals: exit status 2, the option and the range on the first line.
+    let refused = |args: &[&str], needles: &[&str]| {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        let first = err.lines().next().unwrap_or_default();
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(needles.iter().all(|n| first.contains(n)), "{first}");
+    };
+    refused(&["render", "--template", "tshirt", "--texture", "t.png", "--size", "100000", "--out", o], &["--size", "16..=8192"]);
+    refused(&["render", "--template", "tshirt", "--texture", "t.png", "--blendshape", "sleeve_lower=NaN", "--out", o], &["--blendshape", "-1..=1"]);
+    refused(&["batch", "m.csv", "--out", o, "--jobs", "0"], &["--jobs", "1..=256"]);
+    assert!(!out_dir.exists(), "a refused run leaves no output folder");
+}
+
+#[test]
 fn render_writes_a_catalog_style_pair() {
     let dir = tmp("render");
     let tex = dir.join("tex.png");

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fit_cmd::{fit_into, load_template, Show};
 use crate::inpaint_args::InpaintArgs;
-use crate::output::staged;
+use crate::output::{staged, unwinding};
 use cloth2tex_inpaint::Method;
 
 /// Arguments of `cloth2tex batch`.
@@ -28,8 +28,8 @@ pub struct BatchArgs {
     /// Output folder: one sub-folder per item, and `summary.json`.
     #[arg(long)]
     out: PathBuf,
-    /// Items fitted at once.
-    #[arg(long, default_value_t = 1)]
+    /// Items fitted at once (1-256).
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
     jobs: usize,
     /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
     #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
@@ -66,6 +66,8 @@ struct Outcome {
     error: Option<String>,
     /// Why the fit needs a human look (empty: it does not).
     review: Vec<String>,
+    /// The fit's warnings (reading the inputs included).
+    warnings: Vec<String>,
 }
 
 /// Reads the manifest's items (line numbers start at 1, after a CSV header).
@@ -117,11 +119,11 @@ fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
-    let outcome = |status, iou, error, review| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review };
-    if let Some((iou, review)) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_figures(&t)) {
-        return outcome("skipped", Some(iou), None, review);
+    let outcome = |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
+    if let Some((iou, notes)) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_figures(&t)) {
+        return outcome("skipped", Some(iou), None, notes);
     }
-    let result = (|| -> Result<([f32; 2], Vec<String>)> {
+    let result = unwinding(&dir, || -> Result<([f32; 2], Notes)> {
         let template = load_template(item.category.as_deref(), item.template.as_deref(), item.template_landmarks.as_deref())?;
         let d = FitConfig::default();
         let config = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
@@ -134,20 +136,23 @@ fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
             item.back_landmarks.clone(),
         ];
         let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, inpaint, Show { bars: false, warnings: false }))?;
-        Ok((fit.report.iou, fit.report.review.reasons.clone()))
-    })();
+        Ok((fit.report.iou, (fit.report.review.reasons.clone(), fit.report.warnings.clone())))
+    });
     match result {
-        Ok((iou, review)) => outcome("done", Some(iou), None, review),
-        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ")), Vec::new()),
+        Ok((iou, notes)) => outcome("done", Some(iou), None, notes),
+        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ")), Default::default()),
     }
 }
 
-/// The IoU and review reasons of a finished item's report.
-fn done_figures(report: &str) -> Option<([f32; 2], Vec<String>)> {
+/// A finished item's review reasons and warnings.
+type Notes = (Vec<String>, Vec<String>);
+
+/// The IoU, review reasons and warnings of a finished item's report.
+fn done_figures(report: &str) -> Option<([f32; 2], Notes)> {
     let v: serde_json::Value = serde_json::from_str(report).ok()?;
     let iou = v.get("iou")?;
-    let reasons = v.get("review_reasons").and_then(|r| r.as_array()).map_or(Vec::new(), |r| r.iter().filter_map(|x| x.as_str().map(String::from)).collect());
-    Some(([iou.get(0)?.as_f64()? as f32, iou.get(1)?.as_f64()? as f32], reasons))
+    let strings = |key: &str| v.get(key).and_then(|r| r.as_array()).map_or(Vec::new(), |r| r.iter().filter_map(|x| x.as_str().map(String::from)).collect());
+    Some(([iou.get(0)?.as_f64()? as f32, iou.get(1)?.as_f64()? as f32], (strings("review_reasons"), strings("warnings"))))
 }
 
 /// Runs `cloth2tex batch`.
@@ -179,7 +184,10 @@ fn print_table(outcomes: &[Outcome]) {
     println!("{:<24} {:<8} {:>9} {:>9} {:>8}  error or review", "item", "status", "IoU front", "IoU back", "seconds");
     for o in outcomes {
         let iou = |k: usize| o.iou.map_or("-".into(), |i| format!("{:.3}", i[k]));
-        let note = o.error.clone().unwrap_or_else(|| if o.review.is_empty() { String::new() } else { format!("REVIEW: {}", o.review.join("; ")) });
+        let mut note = o.error.clone().unwrap_or_else(|| if o.review.is_empty() { String::new() } else { format!("REVIEW: {}", o.review.join("; ")) });
+        if !o.warnings.is_empty() {
+            note = format!("{note} ({} warnings in summary.json)", o.warnings.len()).trim_start().to_string();
+        }
         println!("{:<24} {:<8} {:>9} {:>9} {:>8.1}  {note}", o.id, o.status, iou(0), iou(1), o.seconds);
     }
     let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();

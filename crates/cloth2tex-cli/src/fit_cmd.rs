@@ -52,17 +52,17 @@ pub struct FitArgs {
     /// Landmark JSON of --template.
     #[arg(long)]
     template_landmarks: Option<PathBuf>,
-    /// Side of the recovered texture (pixels).
+    /// Side of the recovered texture (pixels, 16-4096).
     #[arg(long, default_value_t = 512)]
     texture_size: u32,
-    /// Silhouette-matching steps.
+    /// Silhouette-matching steps (0-20000).
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,
     /// Texture recovery: `bake` (direct projection) or `optimize` (the
     /// paper's image-based optimisation, started from the baked texture).
     #[arg(long, value_enum, default_value_t = TextureArg::Bake)]
     texture_method: TextureArg,
-    /// Adam steps of `--texture-method optimize`.
+    /// Adam steps of `--texture-method optimize` (0-20000).
     #[arg(long, default_value_t = 100)]
     texture_steps: usize,
     /// Seed (for `--example` renders; the fit itself is deterministic).
@@ -101,9 +101,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
     };
     let config = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, ..Default::default() };
-    if !(16..=4096).contains(&args.texture_size) {
-        bail!("--texture-size {} is out of range (16 to 4096)", args.texture_size);
-    }
+    config.check()?;
     let inpaint = args.inpaint.method()?;
     staged(&args.out, |dir| {
         let (template, paths) = match &args.example {
@@ -167,15 +165,23 @@ pub struct Show {
 /// Loads the inputs, fits `template` and writes every output into `dir`.
 pub fn fit_into(dir: &Path, template: &Template, paths: &InputPaths, config: &FitConfig, inpaint: &Method, show: Show) -> Result<Fit> {
     let [front, back, front_mask, back_mask, front_lm, back_lm] = paths;
+    config.check()?;
+    // Warnings of reading the inputs go to the terminal and to report.json.
+    let mut read_warnings = Vec::new();
     let mut warn = |m: String| {
         if show.warnings {
             eprintln!("warning: {m}")
         }
+        read_warnings.push(m);
     };
     let need = |p: &Option<PathBuf>, what: &str| p.clone().with_context(|| format!("no {what} photo given"));
     let front = View::load(&need(front, "front")?, front_mask.as_deref(), front_lm.as_deref(), &mut warn)?;
     let back = View::load(&need(back, "back")?, back_mask.as_deref(), back_lm.as_deref(), &mut warn)?;
-    let mut fit = fit_with_progress(&Fitter::new(config.clone()), template, &front, &back, show)?;
+    let fitter = Fitter::new(config.clone());
+    // The automatic masks the template explains best, also in the outputs.
+    let [front, back] = fitter.best_masks(template, &front, &back);
+    let mut fit = fit_with_progress(&fitter, template, &front, &back, show)?;
+    fit.report.warnings.splice(0..0, read_warnings);
     let (done, seconds) = complete(&fit.texture, &fit.observed, inpaint);
     let coarse = std::mem::replace(&mut fit.texture, done);
     write_outputs(dir, &fit, &front, &back, Some(&Inpainted { coarse: &coarse, method: inpaint.name(), seconds }))?;

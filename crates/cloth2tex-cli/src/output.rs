@@ -7,7 +7,10 @@ use anyhow::{bail, Context, Result};
 
 /// Runs `write` on a fresh staging folder, then moves its files into `dir`
 /// (created if needed; files and folders of an earlier run are replaced).
-/// On failure the staging folder is removed and `dir` is left as it was.
+/// On failure, a panic inside `write` included (it becomes an error), the
+/// staging folder is removed and `dir` is left as it was. Staging folders
+/// of `dir` left by runs whose process is gone (killed, crashed) are
+/// removed first.
 pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
     if dir.exists() && !dir.is_dir() {
         bail!("{}: exists and is not a folder", dir.display());
@@ -18,10 +21,12 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
     };
     std::fs::create_dir_all(&parent).with_context(|| format!("{}: cannot create folder", parent.display()))?;
     let name = dir.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    remove_stale_stages(&parent, &name);
     let stage = parent.join(format!(".{name}.partial-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&stage);
     std::fs::create_dir(&stage).with_context(|| format!("{}: cannot write here", parent.display()))?;
-    let result = write(&stage).and_then(|value| {
+    let written = unwinding(dir, || write(&stage));
+    let result = written.and_then(|value| {
         if dir.exists() {
             for entry in std::fs::read_dir(&stage)? {
                 let entry = entry?;
@@ -41,6 +46,34 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
     result
 }
 
+/// Runs `work`, turning a panic inside it into an error about `subject`
+/// (a bug, but one that must not end a batch or leave files behind).
+pub fn unwinding<T>(subject: &Path, work: impl FnOnce() -> Result<T>) -> Result<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|panic| {
+        let what = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+        bail!("{}: internal error ({}): this is a bug, please report it", subject.display(), what.unwrap_or_else(|| "a panic".into()))
+    })
+}
+
+/// Removes the staging folders `.NAME.partial-PID` in `parent` whose
+/// process is gone. Where processes cannot be looked up (no `/proc`),
+/// nothing is removed.
+fn remove_stale_stages(parent: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let prefix = format!(".{name}.partial-");
+    let Ok(entries) = std::fs::read_dir(parent) else { return };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
 /// Writes `img` as PNG to `path` and returns the encoded bytes (for
 /// embedding the same image elsewhere, such as a GLB, without reading it back).
 pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>> {
@@ -48,4 +81,35 @@ pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>> {
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
     std::fs::write(path, &png).with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(png)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_is_an_error_and_stale_stages_go() {
+        let root = std::env::temp_dir().join(format!("cloth2tex-staged-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        let dir = root.join("item");
+        // A stage of a process that is gone (pids stay below 2^22 on Linux), and one of a live one (pid 1).
+        let (stale, live) = (root.join(".item.partial-4294967290"), root.join(".item.partial-1"));
+        std::fs::create_dir_all(&stale).unwrap();
+        std::fs::create_dir_all(&live).unwrap();
+        let err = staged(&dir, |stage| -> Result<()> {
+            std::fs::write(stage.join("half.txt"), "half")?;
+            panic!("boom");
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("internal error (boom)"), "{err}");
+        assert!(!dir.exists(), "nothing half-written");
+        assert!(!stale.exists(), "the stale stage is removed");
+        assert_eq!(live.exists(), Path::new("/proc/1").exists(), "a live process's stage stays");
+        let names: Vec<String> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        assert!(!names.iter().any(|n| n.ends_with(&format!("partial-{}", std::process::id()))), "{names:?}");
+        staged(&dir, |stage| Ok(std::fs::write(stage.join("whole.txt"), "whole")?)).unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("whole.txt")).unwrap(), "whole");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

@@ -18,14 +18,14 @@ pub struct RenderArgs {
     /// UV texture (PNG or JPEG).
     #[arg(long)]
     texture: PathBuf,
-    /// Blendshape weight, as NAME=W (repeatable).
+    /// Blendshape weight, as NAME=W with W in -1..=1 (repeatable).
     #[arg(long = "blendshape", value_parser = parse_weight)]
     blendshapes: Vec<(String, f32)>,
     /// Sample blendshape weights in [0.1, 1] and shape parameters within their ranges from this seed.
     #[arg(long)]
     random_pose: Option<u64>,
-    /// Image side (pixels).
-    #[arg(long, default_value_t = 512)]
+    /// Image side (pixels, 16-8192).
+    #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=8192))]
     size: u32,
     /// Output folder.
     #[arg(long)]
@@ -35,6 +35,9 @@ pub struct RenderArgs {
 fn parse_weight(s: &str) -> Result<(String, f32), String> {
     let (name, w) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected NAME=WEIGHT"))?;
     let w: f32 = w.parse().map_err(|_| format!("`{s}`: the weight is not a number"))?;
+    if !(-1.0..=1.0).contains(&w) {
+        return Err(format!("`{s}`: a blendshape weight lies in -1..=1"));
+    }
     Ok((name.to_string(), w))
 }
 

@@ -22,6 +22,12 @@ pub struct View {
     pub source: PathBuf,
     /// Where the mask came from.
     pub mask_source: MaskSource,
+    /// The plausible automatic masks, the segmentation's preferred first
+    /// (empty unless the mask is automatic, or once
+    /// [`View::with_best_mask`] has chosen): `mask` is one of them.
+    pub auto_masks: Vec<cloth2tex_segment::Candidate>,
+    /// How the automatic mask in use was found (none for files and alpha).
+    pub mask_how: Option<String>,
 }
 
 /// Where a view's garment mask came from.
@@ -42,11 +48,49 @@ pub const VOCABULARY: &[&str] = &[
     "rpi", "lm", "rm", "lh", "rh", "lw", "mw", "rw", "cc", "llo", "lli", "rli", "rlo", "ll", "ml", "rl",
 ];
 
-fn open(path: &Path) -> Result<image::DynamicImage, FitError> {
+/// Largest photo or mask accepted, in pixels: a fit needs about 74 bytes
+/// per photo pixel at its peak, so this keeps it under 2 GB.
+pub const MAX_PIXELS: u64 = 25_000_000;
+
+/// Smallest photo side accepted, in pixels.
+pub const MIN_SIDE: u32 = 32;
+
+/// Fewest garment pixels a mask must hold (a 16 x 16 square).
+pub const MIN_MASK_PIXELS: usize = 256;
+
+/// Decodes the image file at `path` whole, upright (its EXIF orientation
+/// applied) and within [`MAX_PIXELS`]; `warn` hears of an orientation applied.
+fn open(path: &Path, warn: &mut dyn FnMut(String)) -> Result<image::DynamicImage, FitError> {
+    let bad = |m: String| FitError::Input(format!("{}: {m}", path.display()));
     if !path.is_file() {
-        return Err(FitError::Input(format!("{}: no such file", path.display())));
+        return Err(bad("no such file".into()));
     }
-    image::open(path).map_err(|e| FitError::Input(format!("{}: not a readable image ({e})", path.display())))
+    let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read ({e})")))?;
+    let reader = || image::ImageReader::new(std::io::Cursor::new(&bytes)).with_guessed_format().expect("reading from memory");
+    let unreadable = |e: image::ImageError| bad(format!("not a readable image ({e})"));
+    let (w, h) = reader().into_dimensions().map_err(unreadable)?;
+    if u64::from(w) * u64::from(h) > MAX_PIXELS {
+        return Err(bad(format!("the image is {w}x{h}; at most {} megapixels are accepted: downscale it", MAX_PIXELS / 1_000_000)));
+    }
+    if reader().format() == Some(image::ImageFormat::Jpeg) && !jpeg_is_whole(&bytes) {
+        return Err(bad("the JPEG is truncated (its data ends before the end-of-image marker)".into()));
+    }
+    let mut decoder = reader().into_decoder().map_err(unreadable)?;
+    let orientation = image::ImageDecoder::orientation(&mut decoder).unwrap_or(image::metadata::Orientation::NoTransforms);
+    let mut img = image::DynamicImage::from_decoder(decoder).map_err(unreadable)?;
+    if orientation != image::metadata::Orientation::NoTransforms {
+        img.apply_orientation(orientation);
+        warn(format!("{}: EXIF orientation {orientation:?} applied: the photo is read as it displays", path.display()));
+    }
+    Ok(img)
+}
+
+/// Whether a JPEG file holds an end-of-image marker after its first
+/// start-of-scan: entropy-coded data never holds `FF D9` (a data byte `FF`
+/// is followed by `00`), so a file cut off in its scan data has none.
+pub fn jpeg_is_whole(bytes: &[u8]) -> bool {
+    let Some(scan) = bytes.windows(2).position(|m| m == [0xFF, 0xDA]) else { return false };
+    bytes[scan..].windows(2).any(|m| m == [0xFF, 0xD9])
 }
 
 impl View {
@@ -55,8 +99,8 @@ impl View {
     /// a non-trivial one, else from automatic segmentation of the photo.
     /// `warn` receives messages about problems the run can live with.
     pub fn load(image: &Path, mask: Option<&Path>, landmarks: Option<&Path>, warn: &mut dyn FnMut(String)) -> Result<Self, FitError> {
-        let photo = open(image)?;
-        let mask_img = mask.map(|m| open(m).map(|i| (i.to_luma8(), m))).transpose()?;
+        let photo = open(image, warn)?;
+        let mask_img = mask.map(|m| open(m, warn).map(|i| (i.to_luma8(), m))).transpose()?;
         let mut view = Self::from_image(photo, image, mask_img.as_ref().map(|(m, p)| (m, *p)), warn)?;
         if let Some(p) = landmarks {
             view.landmarks = read_labelme(p, view.image.width(), view.image.height(), warn)?;
@@ -74,8 +118,17 @@ impl View {
         mask: Option<(&GrayImage, &Path)>,
         warn: &mut dyn FnMut(String),
     ) -> Result<Self, FitError> {
+        if photo.width().min(photo.height()) < MIN_SIDE {
+            return Err(FitError::Input(format!(
+                "{}: the photo is {}x{}: photos of at least {MIN_SIDE}x{MIN_SIDE} pixels are fitted",
+                source.display(),
+                photo.width(),
+                photo.height()
+            )));
+        }
         let rgba = photo.to_rgba8();
         let alpha_used = photo.color().has_alpha() && rgba.pixels().any(|p| p[3] < 250);
+        let mut auto_masks = Vec::new();
         let (mask_img, mask_source) = match (alpha_used, mask) {
             (_, Some((m_img, m))) => {
                 if m_img.dimensions() != rgba.dimensions() {
@@ -101,16 +154,23 @@ impl View {
                 (bin, MaskSource::Alpha)
             }
             (false, None) => {
-                let auto = cloth2tex_segment::garment_mask(&photo.to_rgb8(), &cloth2tex_segment::SegmentOptions::default())
+                auto_masks = cloth2tex_segment::garment_candidates(&photo.to_rgb8(), &cloth2tex_segment::SegmentOptions::default())
                     .map_err(|e| FitError::Input(format!("{}: no alpha channel and no mask file, and {e} (--front-mask / --back-mask)", source.display())))?;
-                (auto, MaskSource::Auto)
+                (auto_masks[0].mask.clone(), MaskSource::Auto)
             }
         };
+        let mask_how = auto_masks.first().map(|c| c.method.to_string());
         let src = mask.map_or(source, |(_, p)| p);
         let covered = mask_img.pixels().filter(|p| p[0] > 0).count();
         let total = (mask_img.width() * mask_img.height()) as usize;
         if covered == 0 {
             return Err(FitError::Input(format!("{}: the garment mask is empty", src.display())));
+        }
+        if covered < MIN_MASK_PIXELS {
+            return Err(FitError::Input(format!(
+                "{}: the garment mask covers only {covered} pixels: at least {MIN_MASK_PIXELS} are needed to fit",
+                src.display()
+            )));
         }
         if covered == total {
             return Err(FitError::Input(format!("{}: the garment mask covers the whole image", src.display())));
@@ -131,7 +191,7 @@ impl View {
         } else {
             photo.to_rgb8()
         };
-        Ok(View { image: rgb, mask: mask_img, landmarks: BTreeMap::new(), source: source.to_path_buf(), mask_source })
+        Ok(View { image: rgb, mask: mask_img, landmarks: BTreeMap::new(), source: source.to_path_buf(), mask_source, auto_masks, mask_how })
     }
 }
 

@@ -7,6 +7,7 @@ pub mod bake;
 pub mod deform;
 pub mod frame;
 pub mod inputs;
+pub mod mask_choice;
 pub mod optimize;
 pub mod regions;
 pub mod review;
@@ -131,6 +132,46 @@ pub enum TextureMethod {
     Optimize(usize),
 }
 
+/// Valid range of [`FitConfig::work_size`].
+pub const WORK_SIZES: std::ops::RangeInclusive<u32> = 32..=2048;
+/// Valid range of [`FitConfig::steps`] and of the steps of [`TextureMethod::Optimize`].
+pub const STEPS: std::ops::RangeInclusive<usize> = 0..=20_000;
+/// Valid range of [`FitConfig::texture_size`].
+pub const TEXTURE_SIZES: std::ops::RangeInclusive<u32> = 16..=4096;
+
+impl FitConfig {
+    /// Checks every number against its stated range (finite, positive
+    /// sigmas and non-negative weights), before any work starts.
+    pub fn check(&self) -> Result<(), FitError> {
+        let out = |what: &str, value: String, range: String| Err(FitError::Input(format!("{what} is {value}: it must lie in {range}")));
+        if !WORK_SIZES.contains(&self.work_size) {
+            return out("the working size", self.work_size.to_string(), format!("{WORK_SIZES:?}"));
+        }
+        if !STEPS.contains(&self.steps) {
+            return out("the number of steps", self.steps.to_string(), format!("{STEPS:?}"));
+        }
+        if let TextureMethod::Optimize(n) = self.texture {
+            if !STEPS.contains(&n) {
+                return out("the number of texture steps", n.to_string(), format!("{STEPS:?}"));
+            }
+        }
+        if !TEXTURE_SIZES.contains(&self.texture_size) {
+            return out("the texture size", self.texture_size.to_string(), format!("{TEXTURE_SIZES:?}"));
+        }
+        let (a, b) = self.sigma;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0) {
+            return out("sigma", format!("({a}, {b})"), "finite positive numbers".into());
+        }
+        let w = &self.weights;
+        for (name, v) in [("silhouette", w.silhouette), ("landmarks", w.landmarks), ("arap", w.arap), ("arap_end", w.arap_end), ("normal", w.normal), ("normal_end", w.normal_end)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return out(&format!("the {name} weight"), v.to_string(), "finite numbers >= 0".into());
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for FitConfig {
     fn default() -> Self {
         FitConfig {
@@ -180,6 +221,8 @@ pub struct Report {
     pub pose: BTreeMap<String, f32>,
     /// Where each view's garment mask came from.
     pub masks: [MaskSource; 2],
+    /// How each automatic mask was found (none for mask files and alpha).
+    pub mask_how: [Option<String>; 2],
     /// Mean landmark error in pixels (input resolution), where landmarks were given.
     pub landmark_error_px: [Option<f32>; 2],
     /// Per-stage seconds and losses.
@@ -241,14 +284,24 @@ impl Fitter {
     /// views, after automatic scaling alone (no silhouette matching): what
     /// [`Report::review`] of a whole fit would say.
     pub fn review(&self, template: &Template, front: &View, back: &View) -> review::Review {
-        let views = [front, back];
+        let chosen = self.best_masks(template, front, back);
+        let views = [&chosen[0], &chosen[1]];
         let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
         review::review_views(views, [scaled.cameras[0].1, scaled.cameras[1].1])
+    }
+
+    /// The `front` and `back` views with the automatic masks `template`
+    /// explains best (see [`View::with_best_mask`]).
+    pub fn best_masks(&self, template: &Template, front: &View, back: &View) -> [View; 2] {
+        let [f, b] = Panel::BOTH;
+        [front.with_best_mask(&template.mesh, f, self.config.work_size), back.with_best_mask(&template.mesh, b, self.config.work_size)]
     }
 
     /// Fits `template` to the `front` and `back` views.
     pub fn fit(&self, template: &Template, front: &View, back: &View, events: &mut dyn FnMut(Event)) -> Result<Fit, FitError> {
         let cfg = &self.config;
+        cfg.check()?;
+        let [front, back] = &self.best_masks(template, front, back);
         let mut warnings = Vec::new();
         let mut warn = |m: String, events: &mut dyn FnMut(Event)| {
             events(Event::Warning(m.clone()));
@@ -365,6 +418,7 @@ impl Fitter {
         let report = Report {
             iou,
             masks: [front.mask_source, back.mask_source],
+            mask_how: [front.mask_how.clone(), back.mask_how.clone()],
             scaling_iou,
             aspect,
             pose: pose.into_iter().collect(),
@@ -382,7 +436,7 @@ impl Fitter {
 }
 
 /// Margin of the working frame around the garment (a fraction of its longer side).
-const FRAME_MARGIN: f32 = 0.06;
+pub(crate) const FRAME_MARGIN: f32 = 0.06;
 
 /// The outcome of automatic scaling in given working frames.
 struct Scaled {

@@ -24,6 +24,10 @@ pub struct MaskFigures {
     pub background_share: f32,
     /// Height / width of the mask's box.
     pub box_aspect: f32,
+    /// Share of the colour change from just outside the mask to
+    /// [`EDGE_DEPTH`] inside it that happens at its outline (see
+    /// [`edge_share`]).
+    pub edge_share: f32,
 }
 
 /// Why a fit needs a human look (empty: none).
@@ -56,6 +60,9 @@ pub const MAX_AREA_RATIO: f32 = 1.6;
 pub const MAX_ASPECT_RATIO: f32 = 1.4;
 /// Least IoU of the scaled, undeformed template with a mask.
 pub const MIN_SCALING_IOU: f32 = 0.7;
+/// Least [`MaskFigures::edge_share`]: below it the mask's outline lies in a
+/// gradual change of colour (a soft shadow or halo taken with the garment).
+pub const MIN_EDGE_SHARE: f32 = 0.25;
 
 impl MaskFigures {
     /// The figures of `mask` (garment > 127) on `photo`.
@@ -86,6 +93,7 @@ impl MaskFigures {
             box_share: box_area / total,
             background_share: background as f32 / area.max(1) as f32,
             box_aspect: if area == 0 { 1.0 } else { (y1 - y0) / (x1 - x0) },
+            edge_share: edge_share(photo, mask),
         }
     }
 
@@ -107,8 +115,56 @@ impl MaskFigures {
         if self.background_share > MAX_BACKGROUND_SHARE {
             out.push(format!("{:.0}% of the {name} mask has the photo's border colour", 100.0 * self.background_share));
         }
+        if self.edge_share < MIN_EDGE_SHARE {
+            out.push(format!(
+                "the {name} mask's outline lies in a gradual change of colour (edge share {:.2}): it may hold a shadow or halo",
+                self.edge_share
+            ));
+        }
         out
     }
+}
+
+/// How deep inside the outline (a share of the mask box's longer side, at
+/// least 4 pixels) [`edge_share`] follows the colour.
+pub const EDGE_DEPTH: f32 = 0.04;
+
+/// Where the colour changes across `mask`'s outline on `photo`: the mean
+/// colours of the ring just outside the mask and of the rings 1, 2, ...
+/// pixels inside it, down to [`EDGE_DEPTH`]; the share of the largest
+/// change from the outside ring that the two outermost inside rings already
+/// reach. A mask that follows the garment's edge changes colour at its
+/// outline (near 1; the hand-made masks of the test sets: 0.42 or more);
+/// one that took a soft shadow or a halo with it changes only gradually,
+/// deep inside (low).
+pub fn edge_share(photo: &RgbImage, mask: &GrayImage) -> f32 {
+    use cloth2tex_segment::morphology::{dilate, erode};
+    let (w, h) = mask.dimensions();
+    let on: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
+    let (x0, y0, x1, y1) = crate::scaling::mask_box(mask);
+    let depth = ((EDGE_DEPTH * (x1 - x0).max(y1 - y0)).ceil() as usize).max(4);
+    // The mean colour of the pixels where `ring` holds.
+    let mean = |ring: &dyn Fn(usize) -> bool| {
+        let (mut sum, mut n) = ([0f32; 3], 0usize);
+        for (_, p) in photo.pixels().enumerate().filter(|(i, _)| ring(*i)) {
+            (0..3).for_each(|c| sum[c] += p[c] as f32);
+            n += 1;
+        }
+        (n > 0).then(|| sum.map(|s| s / n as f32))
+    };
+    let grown = dilate(&on, w, h, 1);
+    let Some(outside) = mean(&|i| grown[i] && !on[i]) else { return 1.0 };
+    let mut change = Vec::with_capacity(depth);
+    let mut current = on;
+    for _ in 0..depth {
+        let inner = erode(&current, w, h, 1);
+        let Some(m) = mean(&|i| current[i] && !inner[i]) else { break };
+        change.push((0..3).map(|c| (m[c] - outside[c]).powi(2)).sum::<f32>().sqrt());
+        current = inner;
+    }
+    let largest = change.iter().copied().fold(0.0, f32::max);
+    let at_outline = change.iter().take(2).copied().fold(0.0, f32::max);
+    if largest < 1.0 { 1.0 } else { at_outline / largest }
 }
 
 /// The review of a fit of both `views` (front, back), given the scaled
@@ -165,6 +221,23 @@ mod tests {
         assert!(reasons.iter().any(|r| r.contains("border colour")), "{reasons:?}");
         let r = review(&[f, g], [0.9, 0.6]);
         assert!(r.review && r.reasons.iter().any(|r| r.contains("differ in size")) && r.reasons.iter().any(|r| r.contains("back mask poorly")));
+    }
+
+    #[test]
+    fn a_mask_that_took_a_soft_halo_has_a_low_edge_share() {
+        // A blue disc of radius 100 in a halo fading from grey to white over 8 pixels.
+        let r = |x: u32, y: u32| ((x as f32 - 130.0).powi(2) + (y as f32 - 130.0).powi(2)).sqrt();
+        let photo = RgbImage::from_fn(260, 260, |x, y| match r(x, y) {
+            d if d <= 100.0 => Rgb([20, 40, 160]),
+            d if d <= 108.0 => Rgb([(150.0 + 12.5 * (d - 100.0)) as u8; 3]),
+            _ => Rgb([250; 3]),
+        });
+        let garment = MaskFigures::of(&photo, &mask_of(260, 260, |x, y| r(x, y) <= 100.0));
+        let halo = MaskFigures::of(&photo, &mask_of(260, 260, |x, y| r(x, y) <= 108.0));
+        assert!(garment.edge_share > 0.9, "{garment:?}");
+        assert!(halo.edge_share < 0.15, "{halo:?}");
+        assert!(halo.reasons("front").iter().any(|r| r.contains("shadow or halo")));
+        assert!(garment.reasons("front").is_empty(), "{:?}", garment.reasons("front"));
     }
 
     #[test]

@@ -108,13 +108,13 @@ fn work_frame_widens_to_hold_a_mesh_that_reaches_beyond_it() {
 fn inputs_are_checked_with_clear_messages() {
     let dir = tmp("inputs");
     let photo = dir.join("photo.png");
-    RgbImage::from_pixel(40, 30, Rgb([200, 10, 10])).save(&photo).unwrap();
+    RgbImage::from_pixel(48, 36, Rgb([200, 10, 10])).save(&photo).unwrap();
     let mut warnings = Vec::new();
     let mut warn = |m: String| warnings.push(m);
     let err = View::load(&photo, None, None, &mut warn).unwrap_err().to_string();
     assert!(err.contains("photo.png") && err.contains("no alpha"), "{err}");
     let empty = dir.join("empty.png");
-    GrayImage::new(40, 30).save(&empty).unwrap();
+    GrayImage::new(48, 36).save(&empty).unwrap();
     let err = View::load(&photo, Some(&empty), None, &mut warn).unwrap_err().to_string();
     assert!(err.contains("empty.png") && err.contains("empty"), "{err}");
     let small = dir.join("small.png");
@@ -207,6 +207,37 @@ fn automatic_scaling_recovers_a_sleeve_pose() {
     assert!(pose.get("sleeve_lower").is_some_and(|w| (0.5..=1.0).contains(w)), "pose {pose:?}");
     assert!(!pose.contains_key("sleeve_raise"), "pose {pose:?}");
     assert!(report.scaling_iou.iter().all(|&iou| iou > 0.97), "IoU after scaling {:?}", report.scaling_iou);
+}
+
+#[test]
+fn the_template_undoes_a_shadow_pass_only_where_it_took_part_of_the_garment() {
+    use cloth2tex_fit::MaskSource;
+    use cloth2tex_segment::{morphology::dilate, Candidate, Method};
+    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
+    let mut view = rendered_views(&t.mesh, "choice").swap_remove(0);
+    let (w, h) = view.mask.dimensions();
+    let whole = view.mask.clone();
+    let (_, y0, _, y1) = cloth2tex_fit::scaling::mask_box(&whole);
+    // The shadow pass took the lower third (a white hem on white) ...
+    let cut = GrayImage::from_fn(w, h, |x, y| if (y as f32) < y0 + 0.67 * (y1 - y0) { *whole.get_pixel(x, y) } else { Luma([0]) });
+    // ... or only a halo around the garment (a real shadow).
+    let on: Vec<bool> = whole.as_raw().iter().map(|&v| v > 127).collect();
+    let halo = dilate(&on, w, h, 10);
+    let halo = GrayImage::from_fn(w, h, |x, y| Luma([if halo[(y * w + x) as usize] { 255 } else { 0 }]));
+    let crossed = Method { tolerance: 20, shadows_crossed: true, panels: 0 };
+    let plain = Method { shadows_crossed: false, ..crossed };
+    view.mask_source = MaskSource::Auto;
+    for (kept, undone, want) in [(&cut, &whole, &whole), (&whole, &halo, &whole)] {
+        view.mask = kept.clone();
+        view.auto_masks = vec![Candidate { mask: kept.clone(), method: crossed }, Candidate { mask: undone.clone(), method: plain }];
+        view.mask_how = Some(crossed.to_string());
+        let chosen = view.with_best_mask(&t.mesh, Panel::Front, 128);
+        assert!(chosen.mask == *want, "kept {}", chosen.mask_how.unwrap_or_default());
+        assert!(chosen.auto_masks.is_empty());
+        let how = chosen.mask_how.clone().unwrap();
+        assert_eq!(how.contains("explains it better"), want == undone, "{how}");
+        assert!(chosen.with_best_mask(&t.mesh, Panel::Front, 128).mask == chosen.mask);
+    }
 }
 
 #[test]

@@ -62,33 +62,102 @@ const PANEL_FILL: f32 = 0.9;
 /// ... with each edge of its box at least this full ...
 const PANEL_EDGE: f32 = 0.95;
 
-/// ... and its box at least this share of the image.
+/// ... and its box at least this share of the image, with at most
+/// [`PANEL_OUTSIDE`] of its area outside that box (a line of text under
+/// it; a garment's sleeves or legs reach further).
 const PANEL_SHARE: f32 = 0.15;
+
+/// See [`PANEL_SHARE`].
+const PANEL_OUTSIDE: f32 = 0.03;
 
 /// Radius (a share of the image's shorter side) of the opening that
 /// detaches text and logos from a panel before its box is measured.
 const PANEL_OPENING: f32 = 0.03;
 
-/// The garment mask (255 = garment) of a product photo. A coloured frame or
-/// a banner around an inner ground is peeled off: where what lies inside the
-/// outer background is a filled rectangle, the garment is looked for inside
-/// it, against that inner ground (up to [`MAX_DEPTH`] times).
-pub fn garment_mask(image: &RgbImage, opts: &SegmentOptions) -> Result<GrayImage, SegmentError> {
-    let (w, h) = image.dimensions();
-    let garment = garment_in(image, opts, 0)?;
-    Ok(GrayImage::from_fn(w, h, |x, y| Luma([if garment[(y * w + x) as usize] { 255 } else { 0 }])))
+/// How an automatic garment mask was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Method {
+    /// Background colour tolerance (0-255 per channel).
+    pub tolerance: u8,
+    /// Whether the flood crossed soft shadows (darkened, smooth ground).
+    pub shadows_crossed: bool,
+    /// Frames, banners or panels peeled off around the garment.
+    pub panels: u32,
 }
 
-/// The garment in `image` (row-major), peeling panels below `MAX_DEPTH`.
-fn garment_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<Vec<bool>, SegmentError> {
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "tolerance {}", self.tolerance)?;
+        if self.shadows_crossed {
+            write!(f, ", shadows crossed")?;
+        }
+        match self.panels {
+            0 => Ok(()),
+            1 => write!(f, ", inside a frame"),
+            n => write!(f, ", inside {n} frames"),
+        }
+    }
+}
+
+/// One automatic garment mask and how it was found.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// The mask (255 = garment), the photo's size.
+    pub mask: GrayImage,
+    /// How it was found.
+    pub method: Method,
+}
+
+/// The garment mask (255 = garment) of a product photo: the first of
+/// [`garment_candidates`].
+pub fn garment_mask(image: &RgbImage, opts: &SegmentOptions) -> Result<GrayImage, SegmentError> {
+    Ok(garment_candidates(image, opts)?.swap_remove(0).mask)
+}
+
+/// The plausible garment masks of a product photo, the preferred one first,
+/// no two alike. They differ in the background colour tolerance (the
+/// border's own noise, or one that ignores edge halos) and in whether soft
+/// shadows are crossed. A coloured frame or banner around an inner ground
+/// is peeled off: where what lies inside the outer background is a filled
+/// rectangle, the garment is looked for inside it, against that inner
+/// ground (up to [`MAX_DEPTH`] times). Whoever knows the garment's shape (a
+/// template) can choose among them.
+pub fn garment_candidates(image: &RgbImage, opts: &SegmentOptions) -> Result<Vec<Candidate>, SegmentError> {
+    let (w, h) = image.dimensions();
+    let mut out: Vec<Candidate> = Vec::new();
+    for (garment, method) in candidates_in(image, opts, 0)? {
+        let mask = GrayImage::from_fn(w, h, |x, y| Luma([if garment[(y * w + x) as usize] { 255 } else { 0 }]));
+        if !out.iter().any(|c| alike(&c.mask, &mask)) {
+            out.push(Candidate { mask, method });
+        }
+    }
+    Ok(out)
+}
+
+/// Least IoU at which two candidates count as the same mask.
+const ALIKE_IOU: f32 = 0.995;
+
+fn alike(a: &GrayImage, b: &GrayImage) -> bool {
+    let (mut inter, mut union) = (0usize, 0usize);
+    for (p, q) in a.as_raw().iter().zip(b.as_raw()) {
+        inter += usize::from(*p > 127 && *q > 127);
+        union += usize::from(*p > 127 || *q > 127);
+    }
+    inter as f32 >= ALIKE_IOU * union.max(1) as f32
+}
+
+/// The candidates in `image` (row-major masks and how each was found), the
+/// preferred first, peeling panels below `MAX_DEPTH`.
+fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<Vec<(Vec<bool>, Method)>, SegmentError> {
     let (w, h) = image.dimensions();
     let bg = Background::from_border(image);
     if bg.plain_share < opts.min_plain_border {
         return Err(SegmentError::NotPlain(100.0 * bg.plain_share));
     }
     let raw = image.as_raw();
-    let garment = match opts.tolerance {
-        Some(t) => segment(image, &bg.with_tolerance(t).matches_all(raw), None, opts)?,
+    let method = |tolerance, shadows_crossed| Method { tolerance, shadows_crossed, panels: 0 };
+    let plain = match opts.tolerance {
+        Some(t) => vec![(segment(image, &bg.with_tolerance(t).matches_all(raw), None, opts)?, method(t, false))],
         None => {
             // The garment at the border's own tolerance; then, preferred where
             // they keep enough of it, the garment clear of soft shadows and
@@ -97,32 +166,66 @@ fn garment_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<Vec
             let area = |m: &[bool]| m.iter().filter(|&&b| b).count() as f32;
             let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
             let high_background = high.matches_all(raw);
-            let plain = segment(image, &high_background, None, opts).ok().filter(|m| area(m) >= KEEP_SHARE * area(&low));
-            let shadowless = segment(image, &high_background, Some(&high.shadows(raw, &high_background)), opts)
-                .ok()
-                .filter(|m| area(m) >= SHADOW_KEEP_SHARE * area(&low) && shadow_like(m, plain.as_ref().unwrap_or(&low), w, h));
-            shadowless.or(plain).unwrap_or(low)
+            let halo = segment(image, &high_background, None, opts).ok();
+            let shadowless = segment(image, &high_background, Some(&high.shadows(raw, &high_background)), opts).ok();
+            let halo_kept = halo.as_ref().is_some_and(|m| area(m) >= KEEP_SHARE * area(&low));
+            let shadow_kept = shadowless.as_ref().is_some_and(|m| {
+                area(m) >= SHADOW_KEEP_SHARE * area(&low) && shadow_like(m, if halo_kept { halo.as_ref().unwrap() } else { &low }, w, h)
+            });
+            let mut found = [
+                (shadow_kept, shadowless.map(|m| (m, method(high.tolerance, true)))),
+                (halo_kept, halo.map(|m| (m, method(high.tolerance, false)))),
+                (true, Some((low, method(bg.tolerance, false)))),
+            ];
+            // The kept ones first (the rule's choice leads), then the others.
+            found.sort_by_key(|(kept, _)| !kept);
+            found.into_iter().filter_map(|(_, m)| m).collect()
         }
     };
-    if depth < MAX_DEPTH {
-        if let Some((x0, y0, x1, y1)) = panel(&garment, w, h) {
-            // Inside the panel, clear of its edge's JPEG ringing.
-            let inset = inset(w, h);
-            let (cx, cy, cw, ch) = (x0 + inset, y0 + inset, (x1 - x0).saturating_sub(2 * inset), (y1 - y0).saturating_sub(2 * inset));
-            if cw >= 16 && ch >= 16 {
-                let crop = image::imageops::crop_imm(image, cx, cy, cw, ch).to_image();
-                if let Ok(inner) = garment_in(&crop, opts, depth + 1) {
-                    let mut out = vec![false; (w * h) as usize];
-                    for (i, &g) in inner.iter().enumerate() {
-                        let (x, y) = (cx + i as u32 % cw, cy + i as u32 / cw);
-                        out[(y * w + x) as usize] = g;
-                    }
-                    return Ok(out);
+    let mut out = Vec::new();
+    let mut peeled: Vec<(u32, u32, u32, u32)> = Vec::new();
+    for (garment, how) in plain {
+        // A panel whose ground can be segmented is never the garment.
+        match panel(&garment, w, h).filter(|_| depth < MAX_DEPTH) {
+            Some(b) if peeled.contains(&b) => {}
+            Some(b) => {
+                peeled.push(b);
+                let inner = inside_panel(image, opts, depth, b);
+                if inner.is_empty() {
+                    out.push((garment, how));
                 }
+                out.extend(inner);
             }
+            None => out.push((garment, how)),
         }
     }
-    Ok(garment)
+    Ok(out)
+}
+
+/// The candidates inside the panel with box `(x0, y0, x1, y1)` of `image`,
+/// as masks of the whole image (none where the panel's ground cannot be
+/// segmented).
+fn inside_panel(image: &RgbImage, opts: &SegmentOptions, depth: u32, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> Vec<(Vec<bool>, Method)> {
+    let (w, h) = image.dimensions();
+    // Inside the panel, clear of its edge's JPEG ringing.
+    let inset = inset(w, h);
+    let (cx, cy, cw, ch) = (x0 + inset, y0 + inset, (x1 - x0).saturating_sub(2 * inset), (y1 - y0).saturating_sub(2 * inset));
+    if cw < 16 || ch < 16 {
+        return Vec::new();
+    }
+    let crop = image::imageops::crop_imm(image, cx, cy, cw, ch).to_image();
+    let Ok(inner) = candidates_in(&crop, opts, depth + 1) else { return Vec::new() };
+    inner
+        .into_iter()
+        .map(|(m, method)| {
+            let mut out = vec![false; (w * h) as usize];
+            for (i, &g) in m.iter().enumerate() {
+                let (x, y) = (cx + i as u32 % cw, cy + i as u32 / cw);
+                out[(y * w + x) as usize] = g;
+            }
+            (out, Method { panels: method.panels + 1, ..method })
+        })
+        .collect()
 }
 
 /// How far (a share of the image's longer side) a soft shadow reaches
@@ -157,14 +260,10 @@ fn panel(mask: &[bool], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
     let radius = (PANEL_OPENING * w.min(h) as f32).ceil() as u32;
     let mask = morphology::open(mask, w, h, radius);
     let at = |x: u32, y: u32| mask[(y * w + x) as usize];
-    let (mut x0, mut y0, mut x1, mut y1, mut area) = (u32::MAX, u32::MAX, 0, 0, 0usize);
-    for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
-        let (x, y) = (i as u32 % w, i as u32 / w);
-        (x0, y0, x1, y1, area) = (x0.min(x), y0.min(y), x1.max(x + 1), y1.max(y + 1), area + 1);
-    }
-    let (bw, bh) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+    let (x0, y0, x1, y1) = core_box(&mask, w, h)?;
+    let (bw, bh) = (x1 - x0, y1 - y0);
     let d = inset(w, h);
-    if area == 0 || bw <= 2 * d || bh <= 2 * d {
+    if bw <= 2 * d || bh <= 2 * d {
         return None;
     }
     // The edges a little inside the box: JPEG ringing frays the outermost ones.
@@ -173,8 +272,34 @@ fn panel(mask: &[bool], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
         && full((x0..x1).filter(|&x| at(x, y1 - 1 - d)).count(), bw)
         && full((y0..y1).filter(|&y| at(x0 + d, y)).count(), bh)
         && full((y0..y1).filter(|&y| at(x1 - 1 - d, y)).count(), bh);
+    let area = (y0..y1).map(|y| (x0..x1).filter(|&x| at(x, y)).count()).sum::<usize>();
+    let outside = mask.iter().filter(|&&m| m).count() - area;
     let fill = area as f32 / (bw * bh) as f32;
-    (edges && fill >= PANEL_FILL && (bw * bh) as f32 >= PANEL_SHARE * (w * h) as f32).then_some((x0, y0, x1, y1))
+    (edges && fill >= PANEL_FILL && outside as f32 <= PANEL_OUTSIDE * area as f32 && (bw * bh) as f32 >= PANEL_SHARE * (w * h) as f32)
+        .then_some((x0, y0, x1, y1))
+}
+
+/// Least share of the fullest row (column) a row (column) must hold to be
+/// inside [`core_box`].
+const CORE_SHARE: f32 = 0.5;
+
+/// The box of `mask`'s rows and columns that hold at least [`CORE_SHARE`]
+/// of the fullest one: a line of text under a panel, which an opening
+/// leaves attached to it, stays outside.
+fn core_box(mask: &[bool], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+    let (mut rows, mut cols) = (vec![0u32; h as usize], vec![0u32; w as usize]);
+    for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+        rows[i / w as usize] += 1;
+        cols[i % w as usize] += 1;
+    }
+    let span = |counts: &[u32]| {
+        let least = CORE_SHARE * *counts.iter().max()? as f32;
+        let first = counts.iter().position(|&c| c > 0 && c as f32 >= least)?;
+        let last = counts.iter().rposition(|&c| c > 0 && c as f32 >= least)?;
+        Some((first as u32, last as u32 + 1))
+    };
+    let ((x0, x1), (y0, y1)) = (span(&cols)?, span(&rows)?);
+    Some((x0, y0, x1, y1))
 }
 
 /// The garment as a row-major boolean mask, given which pixels look like
@@ -201,6 +326,14 @@ mod tests {
     use super::*;
     use image::Rgb;
 
+    /// IoU of `mask` (garment > 127) with the row-major `truth`.
+    fn iou(mask: &GrayImage, truth: &[bool]) -> f32 {
+        let got: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
+        let inter = got.iter().zip(truth).filter(|(a, b)| **a && **b).count();
+        let union = got.iter().zip(truth).filter(|(a, b)| **a || **b).count();
+        inter as f32 / union as f32
+    }
+
     /// A blue garment-like blob on white, with a banner along the bottom, a
     /// logo in a corner and a faint shadow beside the blob.
     fn catalog_like() -> (RgbImage, Vec<bool>) {
@@ -226,10 +359,8 @@ mod tests {
     fn keeps_the_garment_and_drops_banner_logo_and_shadow() {
         let (img, truth) = catalog_like();
         let mask = garment_mask(&img, &SegmentOptions::default()).unwrap();
-        let got: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
-        let inter = got.iter().zip(&truth).filter(|(a, b)| **a && **b).count();
-        let union = got.iter().zip(&truth).filter(|(a, b)| **a || **b).count();
-        assert!(inter as f32 / union as f32 > 0.98, "IoU {}", inter as f32 / union as f32);
+        let iou = iou(&mask, &truth);
+        assert!(iou > 0.98, "IoU {iou}");
     }
 
     #[test]
@@ -258,16 +389,53 @@ mod tests {
             }
         });
         let mask = garment_mask(&framed, &SegmentOptions::default()).unwrap();
-        let got: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
         let want: Vec<bool> = (0..framed.width() * framed.height())
             .map(|i| {
                 let (x, y) = (i % framed.width(), i / framed.width());
                 (20..w + 20).contains(&x) && (30..h + 30).contains(&y) && truth[((y - 30) * w + x - 20) as usize]
             })
             .collect();
-        let inter = got.iter().zip(&want).filter(|(a, b)| **a && **b).count();
-        let union = got.iter().zip(&want).filter(|(a, b)| **a || **b).count();
-        assert!(inter as f32 / union as f32 > 0.97, "IoU {}", inter as f32 / union as f32);
+        let iou = iou(&mask, &want);
+        assert!(iou > 0.97, "IoU {iou}");
+    }
+
+    #[test]
+    fn a_line_of_text_under_a_panel_does_not_hide_it() {
+        // A white ground inside an orange frame whose bottom strip is wide
+        // and carries a white caption touching the ground: an opening leaves
+        // the caption on the panel's box, which would then miss its bottom edge.
+        let (img, truth) = catalog_like();
+        let (w, h) = img.dimensions();
+        let (fw, fh) = (w + 40, h + 60);
+        let inside = |x: u32, y: u32| (20..w + 20).contains(&x) && (15..h + 15).contains(&y) && truth[((y - 15) * w + x - 20) as usize];
+        let framed = RgbImage::from_fn(fw, fh, |x, y| {
+            if inside(x, y) {
+                *img.get_pixel(x - 20, y - 15)
+            } else if (10..fw - 10).contains(&x) && (10..h + 25).contains(&y) || (20..52).contains(&x) && (h + 25..h + 37).contains(&y) {
+                Rgb([250, 250, 250])
+            } else {
+                Rgb([240, 120, 20])
+            }
+        });
+        let mask = garment_mask(&framed, &SegmentOptions::default()).unwrap();
+        let want: Vec<bool> = (0..fw * fh).map(|i| inside(i % fw, i / fw)).collect();
+        let iou = iou(&mask, &want);
+        assert!(iou > 0.97, "IoU {iou}");
+    }
+
+    #[test]
+    fn candidates_lead_with_the_mask_and_differ() {
+        let (img, _) = catalog_like();
+        let candidates = garment_candidates(&img, &SegmentOptions::default()).unwrap();
+        assert_eq!(candidates[0].mask, garment_mask(&img, &SegmentOptions::default()).unwrap());
+        // The faint shadow beside the blob: crossing it and not are both offered.
+        assert!(candidates[0].method.shadows_crossed, "{:?}", candidates[0].method);
+        assert!(candidates.iter().any(|c| !c.method.shadows_crossed), "{candidates:?}");
+        for (i, a) in candidates.iter().enumerate() {
+            assert!(candidates[i + 1..].iter().all(|b| !alike(&a.mask, &b.mask)), "{i} repeats");
+        }
+        let method = Method { tolerance: 20, shadows_crossed: true, panels: 2 };
+        assert_eq!(method.to_string(), "tolerance 20, shadows crossed, inside 2 frames");
     }
 
     #[test]

@@ -88,7 +88,9 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
         let [(front, front_mask, front_lm, t0), (back, back_mask, back_lm, t1)] = [side(&dir, "front", auto)?, side(&dir, "back", auto)?];
-        let auto_seconds = t0 + t1;
+        let chose = Instant::now();
+        let [front, back] = fitter.best_masks(&template, &front, &back);
+        let auto_seconds = t0 + t1 + if auto { chose.elapsed().as_secs_f64() } else { 0.0 };
         let start = Instant::now();
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let seconds = start.elapsed().as_secs_f64();

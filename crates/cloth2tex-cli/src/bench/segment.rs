@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::Result;
 use cloth2tex_fit::{FitConfig, Fitter, View};
 use cloth2tex_metrics::mask_iou;
-use cloth2tex_mesh::{library, BuildOptions, Template};
+use cloth2tex_mesh::{library, BuildOptions, Panel, Template};
 use cloth2tex_synthetic::marketplace::{composite, Kind};
 use image::{DynamicImage, GrayImage, RgbImage};
 use serde::Serialize;
@@ -52,22 +52,36 @@ fn truth(dir: &Path, side: &str) -> Result<Photo> {
     Ok(Photo { image: view.image, truth: view.mask, name })
 }
 
-/// Segments both photos, scores them and reviews the pair.
-fn score(pair: &str, kind: String, seed: Option<u64>, sides: [Photo; 2], template: &Template, fitter: Option<&Fitter>, keep: Option<&Path>) -> Result<Row> {
+/// How pairs are scored: the fitter whose working size the mask choice
+/// uses, whether pairs are reviewed, where photos and masks are kept.
+struct How<'a> {
+    fitter: &'a Fitter,
+    review: bool,
+    keep: Option<&'a Path>,
+}
+
+/// Segments both photos, lets the template choose among the candidate
+/// masks, scores them and, with `review`, reviews the pair.
+fn score(pair: &str, kind: String, seed: Option<u64>, sides: [Photo; 2], template: &Template, how: &How) -> Result<Row> {
+    let How { fitter, review, keep } = *how;
     let start = Instant::now();
     let views: Vec<Result<View, String>> = sides
         .iter()
-        .map(|p| View::from_image(DynamicImage::ImageRgb8(p.image.clone()), &p.name, None, &mut |_| {}).map_err(|e| e.to_string()))
+        .zip(Panel::BOTH)
+        .map(|(p, panel)| {
+            let view = View::from_image(DynamicImage::ImageRgb8(p.image.clone()), &p.name, None, &mut |_| {}).map_err(|e| e.to_string())?;
+            Ok(view.with_best_mask(&template.mesh, panel, fitter.config.work_size))
+        })
         .collect();
     let seconds = start.elapsed().as_secs_f64();
     let mask_iou: [f32; 2] = std::array::from_fn(|i| views[i].as_ref().map_or(0.0, |v| mask_iou(&v.mask, &sides[i].truth)));
     let refused = views.iter().find_map(|v| v.as_ref().err().cloned());
-    let (review, reasons) = match (&views[0], &views[1], fitter) {
-        (Ok(f), Ok(b), Some(fitter)) => {
+    let (review, reasons) = match (&views[0], &views[1]) {
+        (Ok(f), Ok(b)) if review => {
             let r = fitter.review(template, f, b);
             (r.review, r.reasons)
         }
-        (Ok(_), Ok(_), None) => (false, Vec::new()),
+        (Ok(_), Ok(_)) => (false, Vec::new()),
         _ => (true, vec!["segmentation refused".into()]),
     };
     if let Some(dir) = keep {
@@ -89,14 +103,14 @@ fn score(pair: &str, kind: String, seed: Option<u64>, sides: [Photo; 2], templat
 /// `review`, each pair is also reviewed after automatic scaling.
 pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, review: bool, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
     let fitter = Fitter::new(FitConfig::default());
-    let fitter = review.then_some(&fitter);
+    let how = How { fitter: &fitter, review, keep };
     let mut rows = Vec::new();
     for (index, (category, dir)) in catalog_pairs(root)?.into_iter().enumerate() {
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
         let originals = [truth(&dir, "front")?, truth(&dir, "back")?];
-        let row = score(&pair, "catalog".into(), None, originals.clone(), &template, fitter, keep)?;
+        let row = score(&pair, "catalog".into(), None, originals.clone(), &template, &how)?;
         each(&row);
         rows.push(row);
         for k in 0..per_pair {
@@ -109,7 +123,7 @@ pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, review:
                 Photo { image: c.image, truth: c.mask, name: o.name.clone() }
             });
             let name = serde_json::to_value(kind)?.as_str().unwrap_or("composite").to_string();
-            let row = score(&pair, format!("{name}-{k}"), Some(s), sides, &template, fitter, keep)?;
+            let row = score(&pair, format!("{name}-{k}"), Some(s), sides, &template, &how)?;
             each(&row);
             rows.push(row);
         }
