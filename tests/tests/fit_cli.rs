@@ -95,7 +95,7 @@ fn bad_fit_input_fails_cleanly() {
 }
 
 #[test]
-fn out_of_range_options_are_refused() {
+fn out_of_range_conflicting_or_misspelt_options_are_refused() {
     let dir = tmp("ranges");
     let out_dir = dir.join("out");
     let o = out_dir.to_str().unwrap();
@@ -112,6 +112,14 @@ fn out_of_range_options_are_refused() {
     refused(&["render", "--template", "tshirt", "--texture", "t.png", "--size", "100000", "--out", o], &["--size", "16..=8192"]);
     refused(&["render", "--template", "tshirt", "--texture", "t.png", "--blendshape", "sleeve_lower=NaN", "--out", o], &["--blendshape", "-1..=1"]);
     refused(&["batch", "m.csv", "--out", o, "--jobs", "0"], &["--jobs", "1..=256"]);
+    // Conflicting or misspelt inputs.
+    let (obj, lm) = (dir.join("mine.obj"), dir.join("mine.json"));
+    let (obj, lm) = (obj.to_str().unwrap(), lm.to_str().unwrap());
+    let args = ["fit", "--front", "f.jpg", "--back", "b.jpg", "--category", "tshirt", "--template", obj, "--template-landmarks", lm, "--out", o];
+    assert_fails_with(&run(&args), &["category `tshirt`", "mine.obj", "not both"]);
+    let manifest = dir.join("items.csv");
+    std::fs::write(&manifest, "front,back,categroy\nf.jpg,b.jpg,tshirt\n").unwrap();
+    assert_fails_with(&run(&["batch", manifest.to_str().unwrap(), "--out", o]), &["items.csv", "line 2", "unknown field `categroy`"]);
     assert!(!out_dir.exists(), "a refused run leaves no output folder");
 }
 

@@ -39,8 +39,9 @@ pub struct BatchArgs {
     inpaint: InpaintArgs,
 }
 
-/// One manifest line.
+/// One manifest line (an unknown field, a misspelt column, is an error).
 #[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
 struct Item {
     id: Option<String>,
     front: PathBuf,

@@ -143,6 +143,7 @@ pub fn run(args: FitArgs) -> Result<()> {
 /// A built-in template by category, or the user's own mesh with its landmarks.
 pub fn load_template(category: Option<&str>, obj: Option<&Path>, landmarks: Option<&Path>) -> Result<Template> {
     Ok(match (obj, landmarks, category) {
+        (Some(obj), _, Some(c)) => bail!("give either the category `{c}` or the template {}, not both", obj.display()),
         (Some(obj), Some(lm), _) => Template::from_obj(obj, lm, &BuildOptions::default())?,
         (None, _, Some(c)) => Template::builtin(c, &BuildOptions::default())?,
         _ => bail!("give a category, or a template mesh with its landmarks"),

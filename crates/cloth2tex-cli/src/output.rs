@@ -22,6 +22,12 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
     std::fs::create_dir_all(&parent).with_context(|| format!("{}: cannot create folder", parent.display()))?;
     let name = dir.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
     remove_stale_stages(&parent, &name);
+    // An existing output folder that cannot be written is found now, not after the work.
+    if dir.is_dir() {
+        let probe = dir.join(format!(".cloth2tex-write-test-{}", std::process::id()));
+        std::fs::write(&probe, b"").with_context(|| format!("{}: cannot write here", dir.display()))?;
+        let _ = std::fs::remove_file(&probe);
+    }
     let stage = parent.join(format!(".{name}.partial-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&stage);
     std::fs::create_dir(&stage).with_context(|| format!("{}: cannot write here", parent.display()))?;
@@ -43,7 +49,11 @@ pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T
         Ok(value)
     });
     let _ = std::fs::remove_dir_all(&stage);
-    result
+    // Messages name the user's folder, not the staging one.
+    result.map_err(|e| {
+        let (stage, dir) = (stage.display().to_string(), dir.display().to_string());
+        anyhow::anyhow!(e.chain().map(|c| c.to_string().replace(&stage, &dir)).collect::<Vec<_>>().join(": "))
+    })
 }
 
 /// Runs `work`, turning a panic inside it into an error about `subject`
@@ -108,6 +118,9 @@ mod tests {
         assert_eq!(live.exists(), Path::new("/proc/1").exists(), "a live process's stage stays");
         let names: Vec<String> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
         assert!(!names.iter().any(|n| n.ends_with(&format!("partial-{}", std::process::id()))), "{names:?}");
+        // Errors name the user's folder, not the staging one.
+        let err = staged(&dir, |stage| -> Result<()> { bail!("{}: cannot write", stage.join("texture.png").display()) }).unwrap_err();
+        assert_eq!(err.to_string(), format!("{}: cannot write", dir.join("texture.png").display()));
         staged(&dir, |stage| Ok(std::fs::write(stage.join("whole.txt"), "whole")?)).unwrap();
         assert_eq!(std::fs::read_to_string(dir.join("whole.txt")).unwrap(), "whole");
         std::fs::remove_dir_all(&root).unwrap();

@@ -48,9 +48,10 @@ pub const VOCABULARY: &[&str] = &[
     "rpi", "lm", "rm", "lh", "rh", "lw", "mw", "rw", "cc", "llo", "lli", "rli", "rlo", "ll", "ml", "rl",
 ];
 
-/// Largest photo or mask accepted, in pixels: a fit needs about 74 bytes
-/// per photo pixel at its peak, so this keeps it under 2 GB.
-pub const MAX_PIXELS: u64 = 25_000_000;
+/// Largest photo or mask accepted, in pixels: a fit peaks at about 100
+/// bytes per photo pixel (1.58 GB measured on a 4000 x 4000 pair), so this
+/// keeps it under 2 GB.
+pub const MAX_PIXELS: u64 = 16_000_000;
 
 /// Smallest photo side accepted, in pixels.
 pub const MIN_SIDE: u32 = 32;
@@ -217,7 +218,9 @@ pub fn read_labelme(path: &Path, w: u32, h: u32, warn: &mut dyn FnMut(String)) -
         if pt.x < 0.0 || pt.y < 0.0 || pt.x > w as f32 || pt.y > h as f32 {
             return Err(bad(format!("landmark `{label}` at ({:.1}, {:.1}) is outside the {w}x{h} image", pt.x, pt.y)));
         }
-        out.insert(label.to_string(), pt);
+        if out.insert(label.to_string(), pt).is_some() {
+            warn(format!("{}: landmark `{label}` appears more than once: its last point is used", path.display()));
+        }
     }
     Ok(out)
 }

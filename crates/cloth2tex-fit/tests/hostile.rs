@@ -56,7 +56,7 @@ fn photos_too_small_or_too_large_and_specks_are_refused() {
     let huge = d.join("huge.jpg");
     std::fs::write(&huge, &big).unwrap();
     let e = load_error(&huge, None);
-    assert!(e.contains("huge.jpg") && e.contains("6000x6000") && e.contains("25 megapixels"), "{e}");
+    assert!(e.contains("huge.jpg") && e.contains("6000x6000") && e.contains("16 megapixels"), "{e}");
     // A one-pixel mask.
     let (p, m) = (d.join("p.png"), d.join("m.png"));
     photo(64, 64).save(&p).unwrap();
@@ -104,4 +104,15 @@ fn out_of_range_settings_are_refused() {
         let e = config.check().unwrap_err().to_string();
         assert!(e.contains(what) && e.contains("must lie in"), "{e}");
     }
+}
+
+#[test]
+fn a_repeated_landmark_label_is_warned_about() {
+    let d = tmp("labels");
+    let lm = d.join("lm.json");
+    std::fs::write(&lm, r#"{"shapes": [{"label": "lso", "points": [[1, 2]]}, {"label": "lso", "points": [[5, 6]]}]}"#).unwrap();
+    let mut said = Vec::new();
+    let got = cloth2tex_fit::inputs::read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
+    assert_eq!(got["lso"], glam::Vec2::new(5.0, 6.0));
+    assert!(said.iter().any(|m| m.contains("lm.json") && m.contains("`lso` appears more than once")), "{said:?}");
 }
