@@ -48,6 +48,32 @@ fn batch_continues_past_failures_skips_done_items_and_shards() {
 }
 
 #[test]
+fn an_item_another_run_holds_is_left_to_it_and_a_dead_runs_lock_is_taken_over() {
+    let dir = tmp("locks");
+    let manifest = dir.join("items.jsonl");
+    std::fs::write(&manifest, r#"{"id": "held", "front": "nope.png", "back": "nope.png", "category": "skirt"}"#).unwrap();
+    let out_dir = dir.join("out");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let host = std::fs::read_to_string("/etc/hostname").map(|h| h.trim().to_string()).unwrap_or_default();
+    let lock = out_dir.join(".held.lock");
+    let status = |pid: u32| {
+        std::fs::write(&lock, format!("{host} {pid}")).unwrap();
+        run(&["batch", manifest.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+        json(&out_dir.join("summary.json"))[0]["status"].as_str().unwrap().to_string()
+    };
+    // Process 1 lives: its lock stands and the item is left to it.
+    assert_eq!(status(1), "locked");
+    assert!(lock.exists());
+    // A process that is gone (pids stay below 2^22 on Linux): its lock is taken over, the item tried and the lock removed.
+    if std::path::Path::new("/proc/self").exists() {
+        assert_eq!(status(4_294_967_290), "failed");
+        assert!(!lock.exists());
+    } else {
+        eprintln!("SKIPPED the stale-lock half: no /proc to look processes up in");
+    }
+}
+
+#[test]
 fn csv_manifest_paths_are_relative_to_it() {
     let dir = tmp("batchcsv");
     std::fs::write(dir.join("m.csv"), "id,front,back,category\nx,a.jpg,b.jpg,tshirt\n").unwrap();

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fit_cmd::{fit_into, load_template, Show};
 use crate::inpaint_args::InpaintArgs;
+use crate::item_lock::ItemLock;
 use crate::output::{staged, unwinding};
 use cloth2tex_inpaint::Method;
 
@@ -115,12 +116,20 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
     Ok(items)
 }
 
-/// Fits one item into `out/<id>`; an item whose `report.json` exists is skipped.
+/// Fits one item into `out/<id>`; an item whose `report.json` exists is
+/// skipped, one that another run is fitting (its lock) is left to it.
 fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
     let outcome = |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
+    let _lock = match ItemLock::take(out, &id) {
+        Ok(lock) => lock,
+        Err(path) => {
+            let why = format!("another run is fitting it (lock {}; delete it if no run is)", path.display());
+            return outcome("locked", None, Some(why), Default::default());
+        }
+    };
     if let Some((iou, notes)) = std::fs::read_to_string(dir.join("report.json")).ok().and_then(|t| done_figures(&t)) {
         return outcome("skipped", Some(iou), None, notes);
     }
@@ -193,5 +202,5 @@ fn print_table(outcomes: &[Outcome]) {
     }
     let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();
     let review = outcomes.iter().filter(|o| !o.review.is_empty()).count();
-    println!("{} done, {} skipped, {} failed; {review} need review", count("done"), count("skipped"), count("failed"));
+    println!("{} done, {} skipped, {} failed, {} locked by another run; {review} need review", count("done"), count("skipped"), count("failed"), count("locked"));
 }

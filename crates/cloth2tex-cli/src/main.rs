@@ -6,6 +6,7 @@ mod bench;
 mod eval_cmd;
 mod fit_cmd;
 mod inpaint_args;
+mod item_lock;
 mod output;
 mod pictures;
 mod render_cmd;
