@@ -31,6 +31,29 @@ pub struct Pose {
     pub shape: BTreeMap<String, f32>,
     /// Seed of a random pose, if any.
     pub seed: Option<u64>,
+    /// Which draw of shape parameters from the seed built (0: the first;
+    /// see [`SHAPE_DRAWS`]).
+    pub shape_draw: Option<u64>,
+}
+
+/// Most draws of shape parameters from one seed: some combinations within
+/// the parameters' ranges make a panel outline cross itself (about one
+/// jacket seed in seven), and the next draw, made from the seed too, is
+/// taken instead.
+pub const SHAPE_DRAWS: u64 = 32;
+
+/// The first shape drawn from `seed` (draw k from `seed` mixed with k) whose
+/// template builds, which draw it was, and the template.
+fn draw_shape(spec: &cloth2tex_mesh::spec::TemplateSpec, seed: u64) -> Result<(BTreeMap<String, f32>, u64, Template)> {
+    let mut last = None;
+    for draw in 0..SHAPE_DRAWS {
+        let shape = spec.random_shape(seed.wrapping_add(draw.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
+        match Template::build(spec, &shape, &BuildOptions::default()) {
+            Ok(template) => return Ok((shape, draw, template)),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.expect("at least one draw")).with_context(|| format!("{}: no valid shape in {SHAPE_DRAWS} draws from seed {seed}", spec.name))
 }
 
 /// What `cameras.json` holds.
@@ -60,8 +83,13 @@ impl Scene {
     /// within their ranges. Images are `size` x `size`.
     pub fn new(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32) -> Result<Self> {
         let spec = library::spec(name)?;
-        let shape = seed.map_or_else(|| spec.default_shape(), |s| spec.random_shape(s));
-        let template = Template::build(&spec, &shape, &BuildOptions::default())?;
+        let (shape, shape_draw, template) = match seed {
+            None => (spec.default_shape(), None, Template::build(&spec, &spec.default_shape(), &BuildOptions::default())?),
+            Some(s) => {
+                let (shape, draw, template) = draw_shape(&spec, s)?;
+                (shape, Some(draw), template)
+            }
+        };
         let mut chosen: BTreeMap<String, f32> = weights.iter().cloned().collect();
         if let Some(s) = seed {
             let mut rng = SplitMix64(s ^ 0x5EED);
@@ -74,7 +102,7 @@ impl Scene {
         let (lo, hi) = mesh.bounds();
         // One framing for both views, so the garment has the same size in each.
         let front = OrthoCamera::framing(Panel::Front, lo, hi, size, size, 0.06);
-        let pose = Pose { template: name.to_string(), blendshapes: chosen, shape, seed };
+        let pose = Pose { template: name.to_string(), blendshapes: chosen, shape, seed, shape_draw };
         Ok(Scene { template, mesh, pose, cameras: [front, front.flipped()] })
     }
 
