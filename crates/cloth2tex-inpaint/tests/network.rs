@@ -125,6 +125,11 @@ fn model_round_trips_through_safetensors() {
     let (t, o, p) = sample();
     assert_eq!(model.predict(&t, &o, &p), back.predict(&t, &o, &p));
     assert_ne!(model.predict(&t, &o, &p), NetworkInput::new(&t, &o, &p, 4).prefilled, "trained output differs from the input");
+    // Nonsense in the metadata (a training resolution of 0) is refused at loading.
+    let device = Device::flex();
+    Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 2, 0, device).save(&path).unwrap();
+    let err = Pix2PixHd::load(&path).err().expect("resolution 0 fails").to_string();
+    assert!(err.contains("m.safetensors") && err.contains("training resolution 0"), "{err}");
     std::fs::write(&path, b"not a model").unwrap();
     let err = Pix2PixHd::load(&path).err().expect("a bad file fails").to_string();
     assert!(err.contains("m.safetensors") && err.contains("not a SafeTensors file"), "{err}");

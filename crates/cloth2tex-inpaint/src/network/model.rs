@@ -79,6 +79,14 @@ impl Pix2PixHd {
         let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| error(path, format!("bad `{CONFIG_KEY}` metadata: {e}")))?;
         let band = meta[BAND_KEY].as_str().and_then(|b| b.parse().ok()).ok_or_else(|| error(path, format!("no `{BAND_KEY}` metadata")))?;
         let resolution = meta[RESOLUTION_KEY].as_str().and_then(|r| r.parse().ok()).unwrap_or(DEFAULT_RESOLUTION);
+        // Nonsense in the metadata is refused before it sizes tensors or images.
+        if !((1..=512).contains(&config.channels) && (1..=6).contains(&config.downsamplings) && config.blocks <= 32) {
+            return Err(error(path, format!("the generator configuration {text} is out of range (channels 1-512, downsamplings 1-6, blocks 0-32)")));
+        }
+        let multiple = 1u32 << config.downsamplings;
+        if !(multiple..=8192).contains(&resolution) || band > 256 {
+            return Err(error(path, format!("training resolution {resolution} or band {band} out of range ({multiple}-8192, 0-256)")));
+        }
         let device = Device::flex();
         let mut generator = Generator::new(&config, &device);
         let mut store = SafetensorsStore::from_file(path);
