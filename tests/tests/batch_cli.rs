@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{run, shared, tmp};
+use common::{rendered_pair, run, shared, tmp};
 
 fn json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
@@ -11,11 +11,7 @@ fn json(path: &std::path::Path) -> serde_json::Value {
 #[test]
 fn batch_continues_past_failures_skips_done_items_and_shards() {
     let dir = tmp("batch");
-    let tex = dir.join("tex.png");
-    image::RgbaImage::from_pixel(32, 32, image::Rgba([200, 40, 60, 255])).save(&tex).unwrap();
-    let pair = dir.join("pair");
-    let out = run(&["render", "--template", "skirt", "--texture", tex.to_str().unwrap(), "--size", "128", "--out", pair.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    rendered_pair(&dir, "skirt", 128);
     let manifest = dir.join("items.jsonl");
     std::fs::write(
         &manifest,
@@ -71,6 +67,72 @@ fn an_item_another_run_holds_is_left_to_it_and_a_dead_runs_lock_is_taken_over() 
     } else {
         eprintln!("SKIPPED the stale-lock half: no /proc to look processes up in");
     }
+}
+
+/// Every file under `dir` (relative path -> bytes), `report.json` without
+/// its timings (`stages`, `inpainting.seconds`), which differ from run to run.
+fn files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()) {
+            if e.is_dir() {
+                todo.push(e);
+                continue;
+            }
+            let name = e.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            let mut bytes = std::fs::read(&e).unwrap();
+            if name.ends_with("report.json") {
+                let mut v = json(&e);
+                v.as_object_mut().unwrap().remove("stages");
+                v["inpainting"].as_object_mut().map(|i| i.remove("seconds"));
+                bytes = v.to_string().into_bytes();
+            }
+            out.insert(name, bytes);
+        }
+    }
+    out
+}
+
+#[test]
+fn a_batch_killed_at_any_point_resumes_to_the_same_files() {
+    let dir = tmp("killed");
+    rendered_pair(&dir, "shorts", 96);
+    let manifest = dir.join("items.csv");
+    let row = |id: &str| format!("{id},pair/front.png,pair/back.png,shorts,pair/front_landmarks.json,pair/back_landmarks.json,8,32\n");
+    std::fs::write(&manifest, format!("id,front,back,category,front_landmarks,back_landmarks,steps,texture_size\n{}{}{}", row("a"), row("b"), row("c"))).unwrap();
+    let batch = |out: &std::path::Path| {
+        let mut c = std::process::Command::new(common::binary());
+        c.args(["batch", manifest.to_str().unwrap(), "--out", out.to_str().unwrap(), "--inpaint", "ns"]);
+        c.stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null());
+        c
+    };
+    // The uninterrupted run, and how long it takes.
+    let reference = dir.join("reference");
+    let start = std::time::Instant::now();
+    assert!(batch(&reference).status().unwrap().success());
+    let whole = start.elapsed().as_secs_f32();
+    // Killed (SIGKILL) at seeded random points, rerun each time.
+    let out_dir = dir.join("out");
+    let mut rng = cloth2tex_mesh::spec::SplitMix64(17);
+    let mut cut_short = 0;
+    for _ in 0..4 {
+        let mut child = batch(&out_dir).spawn().unwrap();
+        std::thread::sleep(std::time::Duration::from_secs_f32(0.1 + 0.9 * whole * rng.next_f32()));
+        let _ = child.kill();
+        child.wait().unwrap();
+        cut_short += usize::from(["a", "b", "c"].iter().any(|id| !out_dir.join(id).join("report.json").exists()));
+    }
+    assert!(cut_short > 0, "no kill landed before the batch finished");
+    assert!(batch(&out_dir).status().unwrap().success(), "the last rerun finishes");
+    let (want, got) = (files(&reference), files(&out_dir));
+    let items = |f: &std::collections::BTreeMap<String, Vec<u8>>| f.iter().filter(|(k, _)| k.contains('/')).map(|(k, v)| (k.clone(), v.clone())).collect::<Vec<_>>();
+    assert_eq!(items(&got).len(), items(&want).len(), "{:?}", got.keys().collect::<Vec<_>>());
+    for ((k, v), (k2, v2)) in items(&got).iter().zip(&items(&want)) {
+        assert!(k == k2 && v == v2, "{k} differs from the uninterrupted run's");
+    }
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().chain(std::fs::read_dir(&out_dir).unwrap()).map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.contains(".partial-") || n.ends_with(".lock")).collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 #[test]

@@ -79,3 +79,14 @@ pub fn assert_fails_with(out: &Output, needles: &[&str]) {
         assert!(err.contains(n), "error `{}` should mention `{n}`", err.trim());
     }
 }
+
+/// Renders a catalog-style pair of built-in `template` (`size` pixels, a
+/// flat texture) into `dir/pair` and returns that folder.
+pub fn rendered_pair(dir: &Path, template: &str, size: u32) -> PathBuf {
+    let tex = dir.join("tex.png");
+    image::RgbaImage::from_pixel(32, 32, image::Rgba([200, 40, 60, 255])).save(&tex).unwrap();
+    let pair = dir.join("pair");
+    let out = run(&["render", "--template", template, "--texture", tex.to_str().unwrap(), "--size", &size.to_string(), "--out", pair.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    pair
+}
