@@ -19,6 +19,24 @@ fn data_gen_python_unit_tests_pass() {
 }
 
 #[test]
+fn gen_data_refuses_numbers_out_of_range_before_any_work() {
+    let dir = tmp("gendata-ranges");
+    let out = dir.join("set");
+    let o = out.display().to_string();
+    let refused = |extra: &[&str], needle: &str| {
+        let mut args = vec!["gen-data", "--out", o.as_str(), "--categories", "tshirt", "--per-category", "1"];
+        args.extend_from_slice(extra);
+        let run = xtask_run(&args);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success() && err.contains(needle), "{err}");
+    };
+    refused(&["--landmark-noise", "NaN"], "--landmark-noise");
+    refused(&["--steps", "99999999"], "number of steps");
+    refused(&["--jobs", "0"], "--jobs");
+    assert!(!out.exists(), "nothing was written");
+}
+
+#[test]
 fn gen_data_makes_a_complete_resumable_deterministic_set() {
     let renderer = if blender_available("the Blender path of gen-data (using --renderer builtin)") { "blender" } else { "builtin" };
     let dir = tmp("gendata");

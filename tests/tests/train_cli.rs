@@ -101,5 +101,9 @@ fn missing_set_is_a_one_line_error() {
     let root = tmp("train-bad");
     let out = train(&root.join("nothing"), &root.join("run"), &[]);
     assert_fails_with(&out, &["manifest.jsonl", "cannot read"]);
+    // Numbers out of range are refused before the set is read.
+    let bare = |extra: &[&str]| Command::new(train_binary()).arg("--data").arg(root.join("nothing")).arg("--out").arg(root.join("run")).args(extra).output().unwrap();
+    assert_fails_with(&bare(&["--channels", "1000"]), &["generator shape", "channels 1000"]);
+    assert_fails_with(&bare(&["--lr", "NaN"]), &["--lr"]);
     std::fs::remove_dir_all(&root).ok();
 }

@@ -30,8 +30,8 @@ pub struct GenDataArgs {
     /// Categories, comma separated, or `all`.
     #[arg(long, default_value = "all")]
     categories: String,
-    /// Samples per category.
-    #[arg(long, default_value_t = 10)]
+    /// Samples per category (1-100000).
+    #[arg(long, default_value_t = 10, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=100_000))]
     per_category: usize,
     /// Seed: the same seed gives the same variants, textures and renders.
     #[arg(long, default_value_t = 0)]
@@ -45,20 +45,20 @@ pub struct GenDataArgs {
     /// This machine's part, `I/N` with 1 <= I <= N (samples I, I+N, ...).
     #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
     shard: Option<(usize, usize)>,
-    /// Samples made at once.
-    #[arg(long, default_value_t = 1)]
+    /// Samples made at once (1-256).
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
     jobs: usize,
-    /// Side of the textures (pixels); renders are 512x512.
+    /// Side of the textures (pixels, 16-4096); renders are 512x512.
     #[arg(long, default_value_t = 512)]
     texture_size: u32,
-    /// Silhouette-matching steps of Phase I.
+    /// Silhouette-matching steps of Phase I (0-20000).
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,
     /// Optimiser of Phase I's silhouette matching (`regional`, `uniform`, `adam`).
     #[arg(long, default_value = "regional")]
     optimizer: cloth2tex_fit::Optimizer,
     /// Landmark noise (pixels, standard deviation) added to the projected
-    /// template landmarks, the size of hand-placement errors.
+    /// template landmarks, the size of hand-placement errors (0-64).
     #[arg(long, default_value_t = 4.0)]
     landmark_noise: f32,
     /// Local ControlNet (canny) model folder for texture synthesis; without
@@ -186,6 +186,11 @@ fn gauss(rng: &mut SplitMix64) -> f32 {
 
 /// Runs `cargo xtask gen-data`.
 pub fn run(args: GenDataArgs) -> Result<()> {
+    // Numbers are checked before any work.
+    FitConfig { steps: args.steps, texture_size: args.texture_size, ..Default::default() }.check()?;
+    if !(args.landmark_noise.is_finite() && (0.0..=64.0).contains(&args.landmark_noise)) {
+        anyhow::bail!("--landmark-noise is {}: it must lie in 0-64 pixels", args.landmark_noise);
+    }
     let names: Vec<String> = if args.categories == "all" {
         library::names().iter().map(|s| s.to_string()).collect()
     } else {

@@ -38,13 +38,13 @@ struct Args {
     /// Run folder.
     #[arg(long)]
     out: PathBuf,
-    /// Epochs in all.
+    /// Epochs in all (1-10000).
     #[arg(long, default_value_t = 10)]
     epochs: usize,
     /// Last epochs over which the learning rate decays linearly to zero.
     #[arg(long, default_value_t = 5)]
     decay_epochs: usize,
-    /// Learning rate of both Adam optimisers.
+    /// Learning rate of both Adam optimisers (finite, > 0).
     #[arg(long, default_value_t = 2e-4)]
     lr: f64,
     /// Weight of the L1 term inside the UV panels (0: pure Pix2PixHD).
@@ -53,7 +53,7 @@ struct Args {
     /// Weight of the feature-matching term.
     #[arg(long, default_value_t = 10.0)]
     feature_matching: f32,
-    /// Generator: channels of the first layer.
+    /// Generator: channels of the first layer (1-64; at most 512 at the bottleneck).
     #[arg(long, default_value_t = GeneratorConfig::default().channels)]
     channels: usize,
     /// Generator: downsamplings.
@@ -62,7 +62,7 @@ struct Args {
     /// Generator: residual blocks.
     #[arg(long, default_value_t = GeneratorConfig::default().blocks)]
     blocks: usize,
-    /// Discriminator: channels of the first layer.
+    /// Discriminator: channels of the first layer (1-64).
     #[arg(long, default_value_t = 16)]
     d_channels: usize,
     /// Seed of the initialisation, the hold-out split, the order and the flips.
@@ -124,6 +124,13 @@ fn main() -> std::process::ExitCode {
 fn run(args: Args) -> Result<()> {
     let gconf = GeneratorConfig { channels: args.channels, downsamplings: args.downsamplings, blocks: args.blocks };
     let dconf = DiscriminatorConfig { input: INPUT_CHANNELS + 3, channels: args.d_channels, layers: 3, scales: 2 };
+    gconf.check().map_err(anyhow::Error::msg)?;
+    if !(args.lr.is_finite() && args.lr > 0.0) || !(args.l1.is_finite() && args.l1 >= 0.0) || !(args.feature_matching.is_finite() && args.feature_matching >= 0.0) {
+        bail!("--lr must be a finite number > 0, --l1 and --feature-matching finite numbers >= 0");
+    }
+    if !(1..=64).contains(&args.d_channels) || args.epochs > 10_000 {
+        bail!("--d-channels must lie in 1-64 and --epochs in 1-10000");
+    }
     if args.epochs == 0 || args.decay_epochs > args.epochs {
         bail!("--epochs must be at least 1 and at least --decay-epochs");
     }

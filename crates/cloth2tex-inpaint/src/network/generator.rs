@@ -26,6 +26,22 @@ pub struct GeneratorConfig {
     pub blocks: usize,
 }
 
+impl GeneratorConfig {
+    /// Checks the shape against bounds that keep the weights to a few
+    /// hundred MB: channels 1-64, downsamplings 1-5, at most 512 channels at
+    /// the bottleneck, 0-16 blocks.
+    pub fn check(&self) -> Result<(), String> {
+        let (c, d) = (self.channels, self.downsamplings);
+        if (1..=64).contains(&c) && (1..=5).contains(&d) && c << d <= 512 && self.blocks <= 16 {
+            return Ok(());
+        }
+        Err(format!(
+            "the generator shape (channels {c}, downsamplings {d}, blocks {}) is out of range: channels 1-64, downsamplings 1-5, channels x 2^downsamplings at most 512, blocks 0-16",
+            self.blocks
+        ))
+    }
+}
+
 impl Default for GeneratorConfig {
     /// The size trained on this 2-core machine (about 0.3 M parameters).
     fn default() -> Self {

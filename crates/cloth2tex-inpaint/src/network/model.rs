@@ -80,9 +80,7 @@ impl Pix2PixHd {
         let band = meta[BAND_KEY].as_str().and_then(|b| b.parse().ok()).ok_or_else(|| error(path, format!("no `{BAND_KEY}` metadata")))?;
         let resolution = meta[RESOLUTION_KEY].as_str().and_then(|r| r.parse().ok()).unwrap_or(DEFAULT_RESOLUTION);
         // Nonsense in the metadata is refused before it sizes tensors or images.
-        if !((1..=512).contains(&config.channels) && (1..=6).contains(&config.downsamplings) && config.blocks <= 32) {
-            return Err(error(path, format!("the generator configuration {text} is out of range (channels 1-512, downsamplings 1-6, blocks 0-32)")));
-        }
+        config.check().map_err(|e| error(path, e))?;
         let multiple = 1u32 << config.downsamplings;
         if !(multiple..=8192).contains(&resolution) || band > 256 {
             return Err(error(path, format!("training resolution {resolution} or band {band} out of range ({multiple}-8192, 0-256)")));
