@@ -112,6 +112,7 @@ fn out_of_range_conflicting_or_misspelt_options_are_refused() {
     refused(&["render", "--template", "tshirt", "--texture", "t.png", "--size", "100000", "--out", o], &["--size", "16..=8192"]);
     refused(&["render", "--template", "tshirt", "--texture", "t.png", "--blendshape", "sleeve_lower=NaN", "--out", o], &["--blendshape", "-1..=1"]);
     refused(&["batch", "m.csv", "--out", o, "--jobs", "0"], &["--jobs", "1..=256"]);
+    refused(&["bench", "raster", "--runs", "0"], &["--runs", "1..=1000"]);
     // Conflicting or misspelt inputs.
     let (obj, lm) = (dir.join("mine.obj"), dir.join("mine.json"));
     let (obj, lm) = (obj.to_str().unwrap(), lm.to_str().unwrap());

@@ -21,8 +21,8 @@ pub struct CheckArgs {
     /// Seed of the variant and its texture.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Cycles samples per pixel.
-    #[arg(long, default_value_t = 8)]
+    /// Cycles samples per pixel (1-4096).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=4096))]
     samples: u32,
 }
 

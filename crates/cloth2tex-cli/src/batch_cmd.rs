@@ -30,7 +30,7 @@ pub struct BatchArgs {
     #[arg(long)]
     out: PathBuf,
     /// Items fitted at once (1-256).
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
+    #[arg(long, default_value_t = 1, value_parser = crate::ranges::count(1, 256))]
     jobs: usize,
     /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
     #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]

@@ -9,6 +9,7 @@ mod inpaint_args;
 mod item_lock;
 mod output;
 mod pictures;
+mod ranges;
 mod render_cmd;
 mod templates_cmd;
 

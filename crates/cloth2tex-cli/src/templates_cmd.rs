@@ -19,7 +19,7 @@ pub enum TemplatesCommand {
         #[arg(long)]
         json: bool,
         /// Vertex budget to build with.
-        #[arg(long, default_value_t = cloth2tex_mesh::template::DEFAULT_VERTICES, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(100..=200_000))]
+        #[arg(long, default_value_t = cloth2tex_mesh::template::DEFAULT_VERTICES, value_parser = crate::ranges::count(100, 200_000))]
         vertices: usize,
     },
     /// Write a template's mesh, landmarks, UV layout picture and preview picture.
@@ -33,10 +33,10 @@ pub enum TemplatesCommand {
         #[arg(long, value_enum, default_value_t = Format::Obj)]
         format: Format,
         /// Vertex budget of a built-in template.
-        #[arg(long, default_value_t = cloth2tex_mesh::template::DEFAULT_VERTICES, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(100..=200_000))]
+        #[arg(long, default_value_t = cloth2tex_mesh::template::DEFAULT_VERTICES, value_parser = crate::ranges::count(100, 200_000))]
         vertices: usize,
         /// Deformation-graph nodes per vertex.
-        #[arg(long, default_value_t = cloth2tex_mesh::graph::DEFAULT_K, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=32))]
+        #[arg(long, default_value_t = cloth2tex_mesh::graph::DEFAULT_K, value_parser = crate::ranges::count(1, 32))]
         k: usize,
         /// Your own template mesh instead of a built-in one (needs --landmarks).
         #[arg(long, requires = "landmarks", conflicts_with = "name")]

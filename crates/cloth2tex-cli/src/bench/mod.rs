@@ -17,8 +17,8 @@ use cloth2tex_mesh::{library, BuildOptions, Template};
 pub enum BenchCommand {
     /// Time building every built-in template (mesh, graph, blendshapes).
     Templates {
-        /// Repetitions; the median is reported.
-        #[arg(long, default_value_t = 3)]
+        /// Repetitions (1-1000); the median is reported.
+        #[arg(long, default_value_t = 3, value_parser = crate::ranges::count(1, 1000))]
         runs: usize,
         /// Print one JSON object.
         #[arg(long)]
@@ -36,8 +36,8 @@ pub enum BenchCommand {
         /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
         #[arg(long, default_value = "../shared/catalog")]
         catalog: std::path::PathBuf,
-        /// Composites per pair (the background kinds in turn).
-        #[arg(long, default_value_t = 6)]
+        /// Composites per pair (0-1000; the background kinds in turn).
+        #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
         per_pair: usize,
         /// Seed of the composites.
         #[arg(long, default_value_t = 1)]
@@ -57,8 +57,8 @@ pub enum BenchCommand {
         /// Templates, comma separated, or `all`.
         #[arg(long, default_value = "all")]
         templates: String,
-        /// Samples (seeds 0..N) per template.
-        #[arg(long, default_value_t = 1)]
+        /// Samples (seeds 0..N) per template (1-10000).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=10_000))]
         seeds: u64,
         /// Keep each sample's files (renders, known `texture.png`, `recovered.png`) under this folder.
         #[arg(long)]
@@ -81,11 +81,11 @@ pub enum BenchCommand {
         /// The Pix2PixHD model.
         #[arg(long, default_value = crate::inpaint_args::DEFAULT_MODEL)]
         model: std::path::PathBuf,
-        /// Side of the texture (pixels).
-        #[arg(long, default_value_t = 512)]
+        /// Side of the texture (pixels, 16-4096).
+        #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=4096))]
         size: u32,
-        /// Repetitions; the median is reported.
-        #[arg(long, default_value_t = 3)]
+        /// Repetitions (1-1000); the median is reported.
+        #[arg(long, default_value_t = 3, value_parser = crate::ranges::count(1, 1000))]
         runs: usize,
         /// Print one JSON object.
         #[arg(long)]
@@ -93,8 +93,8 @@ pub enum BenchCommand {
     },
     /// Time the differentiable raster ops and the renderer on a 16k-face template.
     Raster {
-        /// Repetitions; the median is reported.
-        #[arg(long, default_value_t = 5)]
+        /// Repetitions (1-1000); the median is reported.
+        #[arg(long, default_value_t = 5, value_parser = crate::ranges::count(1, 1000))]
         runs: usize,
         /// Print one JSON object.
         #[arg(long)]
