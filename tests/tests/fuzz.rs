@@ -1,6 +1,6 @@
 //! Seeded mutation fuzzing of the loaders that take outside bytes: photos
 //! and masks, labelme JSON, OBJ templates and their landmark JSON, batch
-//! manifests. Every mutated file must give a result or an error, never a
+//! manifests, inpainting model files. Every mutated file must give a result or an error, never a
 //! panic. Each loader prints how many cases ran.
 
 mod common;
@@ -108,4 +108,26 @@ fn manifests_never_panic_the_batch() {
     let jsonl = "{\"id\": \"a\", \"front\": \"f.jpg\", \"back\": \"b.jpg\", \"category\": \"tshirt\", \"steps\": 10}\n{\"front\": \"g.jpg\", \"back\": \"h.jpg\", \"category\": \"skirt\"}\n";
     no_panics(&dir, "items.csv", csv.as_bytes(), 7, batch);
     no_panics(&dir, "items.jsonl", jsonl.as_bytes(), 8, batch);
+}
+
+#[test]
+fn model_files_never_panic() {
+    use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig};
+    use cloth2tex_inpaint::Pix2PixHd;
+    let dir = common::tmp("fuzz-models");
+    let (config, device) = (GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1 }, burn::tensor::Device::flex());
+    let path = dir.join("small.safetensors");
+    Pix2PixHd::new(Generator::new(&config, &device), config, 2, 64, device).save(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    // The header (its length, then JSON with the metadata and the tensors'
+    // shapes and offsets) is where a model file says what to allocate.
+    let header = 8 + u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let cases: Vec<u8> = bytes[..header].to_vec();
+    let tail = bytes[header..].to_vec();
+    no_panics(&dir, "model.safetensors", &cases, 9, |p| {
+        let mut b = std::fs::read(p).unwrap();
+        b.extend_from_slice(&tail);
+        std::fs::write(p, b).unwrap();
+        drop(Pix2PixHd::load(p));
+    });
 }
