@@ -124,6 +124,23 @@ fn out_of_range_conflicting_or_misspelt_options_are_refused() {
     assert!(!out_dir.exists(), "a refused run leaves no output folder");
 }
 
+#[cfg(unix)]
+#[test]
+fn an_unwritable_output_folder_is_refused_before_the_fit() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tmp("readonly");
+    let out_dir = dir.join("out");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    std::fs::set_permissions(&out_dir, std::fs::Permissions::from_mode(0o555)).unwrap();
+    if std::fs::write(out_dir.join("probe"), b"").is_ok() {
+        eprintln!("SKIPPED: this user writes into read-only folders (root)");
+        return;
+    }
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", out_dir.to_str().unwrap()]), &["out", "cannot write here"]);
+    std::fs::set_permissions(&out_dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+    assert_eq!(std::fs::read_dir(&out_dir).unwrap().count(), 0, "nothing was written");
+}
+
 #[test]
 fn render_writes_a_catalog_style_pair() {
     let dir = tmp("render");
