@@ -5,6 +5,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::output::process_gone;
+
 /// A held lock: the file `.ID.lock` in the output folder, holding the host
 /// name and the process id; removed when dropped.
 pub struct ItemLock {
@@ -17,14 +19,14 @@ fn host() -> String {
 }
 
 /// Whether the lock file at `path` was left by a process of this host that
-/// is gone (looked up in `/proc`; never where it cannot be looked up), or
+/// is gone (see [`process_gone`]), or
 /// names this very process (a dead run whose pid came back to us: this
 /// process takes each item's lock once).
 fn stale(path: &Path) -> bool {
     let Ok(text) = std::fs::read_to_string(path) else { return false };
     let mut words = text.split_whitespace();
     let (Some(h), Some(pid)) = (words.next(), words.next().and_then(|p| p.parse::<u32>().ok())) else { return false };
-    h == host() && (pid == std::process::id() || Path::new("/proc/self").exists() && !Path::new("/proc").join(pid.to_string()).exists())
+    h == host() && (pid == std::process::id() || process_gone(pid))
 }
 
 impl ItemLock {

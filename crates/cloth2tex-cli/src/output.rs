@@ -65,20 +65,22 @@ pub fn unwinding<T>(subject: &Path, work: impl FnOnce() -> Result<T>) -> Result<
     })
 }
 
-/// Removes the staging folders `.NAME.partial-PID` in `parent` whose
-/// process is gone. Where processes cannot be looked up (no `/proc`),
-/// nothing is removed.
-fn remove_stale_stages(parent: &Path, name: &str) {
+/// Whether process `pid` of this machine is gone (looked up in `/proc`;
+/// never where processes cannot be looked up).
+pub fn process_gone(pid: u32) -> bool {
     let proc = Path::new("/proc");
-    if !proc.join("self").exists() {
-        return;
-    }
+    proc.join("self").exists() && !proc.join(pid.to_string()).exists()
+}
+
+/// Removes the staging folders `.NAME.partial-PID` in `parent` whose
+/// process is gone (see [`process_gone`]).
+fn remove_stale_stages(parent: &Path, name: &str) {
     let prefix = format!(".{name}.partial-");
     let Ok(entries) = std::fs::read_dir(parent) else { return };
     for entry in entries.flatten() {
         let file = entry.file_name().to_string_lossy().into_owned();
         let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
-        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+        if pid != std::process::id() && process_gone(pid) {
             let _ = std::fs::remove_dir_all(entry.path());
         }
     }
