@@ -285,14 +285,14 @@ impl Fitter {
     /// [`Report::review`] of a whole fit would say.
     pub fn review(&self, template: &Template, front: &View, back: &View) -> review::Review {
         let chosen = self.best_masks(template, front, back);
-        let views = [&chosen[0], &chosen[1]];
+        let views = [&*chosen[0], &*chosen[1]];
         let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
         review::review_views(views, [scaled.cameras[0].1, scaled.cameras[1].1])
     }
 
     /// The `front` and `back` views with the automatic masks `template`
     /// explains best (see [`View::with_best_mask`]).
-    pub fn best_masks(&self, template: &Template, front: &View, back: &View) -> [View; 2] {
+    pub fn best_masks<'a>(&self, template: &Template, front: &'a View, back: &'a View) -> [std::borrow::Cow<'a, View>; 2] {
         let [f, b] = Panel::BOTH;
         [front.with_best_mask(&template.mesh, f, self.config.work_size), back.with_best_mask(&template.mesh, b, self.config.work_size)]
     }
@@ -301,7 +301,8 @@ impl Fitter {
     pub fn fit(&self, template: &Template, front: &View, back: &View, events: &mut dyn FnMut(Event)) -> Result<Fit, FitError> {
         let cfg = &self.config;
         cfg.check()?;
-        let [front, back] = &self.best_masks(template, front, back);
+        let chosen = self.best_masks(template, front, back);
+        let (front, back) = (&*chosen[0], &*chosen[1]);
         let mut warnings = Vec::new();
         let mut warn = |m: String, events: &mut dyn FnMut(Event)| {
             events(Event::Warning(m.clone()));

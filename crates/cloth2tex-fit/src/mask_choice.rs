@@ -9,6 +9,8 @@
 //! shadow and, for some categories, a whole rectangle to the garment, so it
 //! does not choose among tolerances or frames.
 
+use std::borrow::Cow;
+
 use cloth2tex_mesh::{Mesh, Panel};
 use image::GrayImage;
 
@@ -53,21 +55,25 @@ impl View {
     /// crossing them replaces it where what the crossing removed borders at
     /// most [`MAX_OUTLINE_SHARE`] of the outline and its scaled-template IoU
     /// is [`SWITCH_MARGIN`] higher; `mask_how` then says so. The view comes back
-    /// with no alternatives left, so a second call changes nothing.
-    pub fn with_best_mask(&self, mesh: &Mesh, panel: Panel, work_size: u32) -> View {
+    /// with no alternatives left, so a second call changes nothing; a view
+    /// without alternatives comes back borrowed, not copied.
+    pub fn with_best_mask(&self, mesh: &Mesh, panel: Panel, work_size: u32) -> Cow<'_, View> {
+        if self.auto_masks.is_empty() {
+            return Cow::Borrowed(self);
+        }
         let mut view = self.clone();
         view.auto_masks.clear();
-        let Some(preferred) = self.auto_masks.first().filter(|c| c.method.shadows_crossed) else { return view };
+        let Some(preferred) = self.auto_masks.first().filter(|c| c.method.shadows_crossed) else { return Cow::Owned(view) };
         let unshadowed = cloth2tex_segment::Method { shadows_crossed: false, ..preferred.method };
-        let Some(other) = self.auto_masks.iter().find(|c| c.method == unshadowed) else { return view };
+        let Some(other) = self.auto_masks.iter().find(|c| c.method == unshadowed) else { return Cow::Owned(view) };
         if outline_share(&preferred.mask, &other.mask) > MAX_OUTLINE_SHARE {
-            return view;
+            return Cow::Owned(view);
         }
         let (kept, undone) = (scaled_iou(mesh, panel, &preferred.mask, work_size), scaled_iou(mesh, panel, &other.mask, work_size));
         if undone > kept + SWITCH_MARGIN {
             view.mask = other.mask.clone();
             view.mask_how = Some(format!("{}; the template explains it better than with shadows crossed (scaled IoU {undone:.2} against {kept:.2})", other.method));
         }
-        view
+        Cow::Owned(view)
     }
 }

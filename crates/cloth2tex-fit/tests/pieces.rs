@@ -232,7 +232,7 @@ fn the_template_undoes_a_shadow_pass_only_where_it_took_part_of_the_garment() {
         view.auto_masks = vec![Candidate { mask: kept.clone(), method: crossed }, Candidate { mask: undone.clone(), method: plain }];
         view.mask_how = Some(crossed.to_string());
         let chosen = view.with_best_mask(&t.mesh, Panel::Front, 128);
-        assert!(chosen.mask == *want, "kept {}", chosen.mask_how.unwrap_or_default());
+        assert!(chosen.mask == *want, "kept {}", chosen.mask_how.clone().unwrap_or_default());
         assert!(chosen.auto_masks.is_empty());
         let how = chosen.mask_how.clone().unwrap();
         assert_eq!(how.contains("explains it better"), want == undone, "{how}");

@@ -70,7 +70,7 @@ fn score(pair: &str, kind: String, seed: Option<u64>, sides: [Photo; 2], templat
         .zip(Panel::BOTH)
         .map(|(p, panel)| {
             let view = View::from_image(DynamicImage::ImageRgb8(p.image.clone()), &p.name, None, &mut |_| {}).map_err(|e| e.to_string())?;
-            Ok(view.with_best_mask(&template.mesh, panel, fitter.config.work_size))
+            Ok(view.with_best_mask(&template.mesh, panel, fitter.config.work_size).into_owned())
         })
         .collect();
     let seconds = start.elapsed().as_secs_f64();
