@@ -33,6 +33,7 @@ fn batch_continues_past_failures_skips_done_items_and_shards() {
     assert_eq!(summary[1]["status"], "failed");
     assert!(summary[1]["error"].as_str().unwrap().contains("nope.png"), "{}", summary[1]);
     assert!(out_dir.join("good/garment.glb").is_file() && !out_dir.join("broken").exists());
+    common::assert_valid_gltf(&out_dir.join("good/garment.glb"));
     // A rerun skips what is done; a shard takes every N-th item.
     let again = run(&["batch", manifest.to_str().unwrap(), "--out", o, "--shard", "1/2"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));

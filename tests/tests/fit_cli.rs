@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_fails_with, run, shared, tmp};
+use common::{assert_fails_with, assert_valid_gltf, run, shared, tmp};
 
 fn report(dir: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap()
@@ -32,6 +32,10 @@ fn example_fit_writes_every_output() {
     assert_eq!(render.width(), input.width(), "renders are at the input resolution");
     let (models, _) = tobj::load_obj(dir.join("garment.obj"), &tobj::GPU_LOAD_OPTIONS).unwrap();
     assert!(!models.is_empty());
+    // The texture holds the photos' light: viewers are told not to light it again.
+    let (doc, _, _) = gltf::import(dir.join("garment.glb")).unwrap();
+    assert!(doc.materials().all(|m| m.unlit()) && doc.extensions_used().any(|e| e == "KHR_materials_unlit"));
+    assert_valid_gltf(&dir.join("garment.glb"));
     // Running again into the same folder replaces the earlier outputs.
     let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet", "--inpaint", "none"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
@@ -88,7 +92,10 @@ fn bad_fit_input_fails_cleanly() {
     let t = text.to_str().unwrap();
     assert_fails_with(&run(&["fit", "--front", t, "--back", t, "--category", "tshirt", "--out", o]), &["notes.png", "not a readable image"]);
     assert_fails_with(&run(&["fit", "--example", "cape", "--out", o]), &["unknown category `cape`"]);
-    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--inpaint", "magic"]), &["unknown inpainting method `magic`"]);
+    // An unknown choice is refused by the parser, which lists the known ones.
+    let magic = run(&["fit", "--example", "tshirt", "--out", o, "--inpaint", "magic"]);
+    let err = String::from_utf8_lossy(&magic.stderr);
+    assert!(!magic.status.success() && err.contains("invalid value 'magic'") && err.contains("pix2pixhd, ns, none"), "{err}");
     let model = dir.join("nomodel.safetensors");
     assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--model", model.to_str().unwrap()]), &["nomodel.safetensors", "cannot read"]);
     assert!(!out_dir.exists(), "a failed run leaves no output folder");
@@ -165,4 +172,16 @@ fn render_writes_a_catalog_style_pair() {
     assert_eq!(cams["seed"].as_u64(), Some(3));
     let lm: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out_dir.join("front_landmarks.json")).unwrap()).unwrap();
     assert!(lm["shapes"].as_array().unwrap().iter().any(|s| s["label"] == "cc"));
+}
+
+#[test]
+fn fit_help_lists_the_choices_and_ends_with_two_examples() {
+    let help = run(&["fit", "--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    for choice in ["pix2pixhd", "ns", "none", "regional", "adam", "uniform", "bake", "optimize"] {
+        assert!(text.contains(choice), "`{choice}` missing from fit --help");
+    }
+    let last: Vec<&str> = text.trim_end().lines().rev().take(2).collect();
+    assert!(last.iter().all(|l| l.trim_start().starts_with("cloth2tex fit ")), "{last:?}");
 }

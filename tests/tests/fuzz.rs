@@ -68,7 +68,7 @@ fn encoded(img: &image::DynamicImage, format: image::ImageFormat) -> Vec<u8> {
 
 #[test]
 fn image_and_landmark_loaders_never_panic() {
-    use cloth2tex_fit::inputs::{read_labelme, View};
+    use cloth2tex_fit::{read_labelme, View};
     let dir = common::tmp("fuzz-images");
     let photo = RgbImage::from_fn(64, 64, |x, y| if (16..48).contains(&x) && (12..52).contains(&y) { Rgb([30, 60, 200]) } else { Rgb([250; 3]) });
     let cutout = RgbaImage::from_fn(64, 64, |x, y| Rgba([30, 60, 200, if (16..48).contains(&x) && (12..52).contains(&y) { 255 } else { 0 }]));

@@ -59,6 +59,7 @@ fn export_glb_has_morph_targets() {
     let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
     assert_eq!(prim.morph_targets().count(), 2);
     assert_eq!(images.len(), 1);
+    common::assert_valid_gltf(&dir.join("garment.glb"));
 }
 
 #[test]
@@ -118,4 +119,24 @@ fn bench_raster_prints_the_four_figures() {
     for key in ["soft_silhouette_256_fwd_bwd_ms", "soft_silhouette_512_fwd_bwd_ms", "raster_texture_512_fwd_bwd_ms", "render_512_ms"] {
         assert!(v[key].as_f64().is_some_and(|ms| ms > 0.0), "missing {key} in {v}");
     }
+}
+
+#[test]
+fn landmarks_picture_and_labelme_file_cover_every_label() {
+    let dir = tmp("landmarks");
+    let (png, json) = (dir.join("polo.png"), dir.join("polo.json"));
+    let out = run(&["templates", "landmarks", "polo", "--out", png.to_str().unwrap(), "--labelme", json.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let picture = image::open(&png).unwrap();
+    assert_eq!((picture.width(), picture.height()), (1024, 512), "front and back side by side");
+    // The labelme file is one the fit reads back: the polo's front labels, placket included.
+    let mut warnings = Vec::new();
+    let labels = cloth2tex_fit::read_labelme(&json, 512, 512, &mut |w| warnings.push(w)).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    for l in ["lso", "rso", "lmn", "rln", "lh", "rh"] {
+        assert!(labels.contains_key(l), "{l} missing from {labels:?}");
+    }
+    // Image left is image left: `lso` sits left of `rso` on the front.
+    assert!(labels["lso"].x < labels["rso"].x);
+    assert_fails_with(&run(&["templates", "landmarks", "kilt", "--out", png.to_str().unwrap()]), &["kilt"]);
 }

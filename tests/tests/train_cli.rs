@@ -12,7 +12,7 @@ use image::{GrayImage, Luma, Rgba, RgbaImage};
 
 fn train_binary() -> &'static Path {
     static BIN: OnceLock<std::path::PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| common::build("train", "train"))
+    BIN.get_or_init(|| common::build("train"))
 }
 
 /// A set of `n` 32x32 samples laid out as `cargo xtask gen-data` writes them:

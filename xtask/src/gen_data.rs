@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use cloth2tex_fit::inputs::write_labelme;
-use cloth2tex_fit::shard::{run_queue, take_shard};
+use cloth2tex_fit::write_labelme;
+use cloth2tex_fit::{run_queue, take_shard};
 use cloth2tex_fit::{FitConfig, Fitter, View};
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, Panel};
@@ -43,7 +43,7 @@ pub struct GenDataArgs {
     #[arg(long, value_enum, default_value_t = Renderer::Blender)]
     renderer: Renderer,
     /// This machine's part, `I/N` with 1 <= I <= N (samples I, I+N, ...).
-    #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
+    #[arg(long, value_parser = cloth2tex_fit::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Samples made at once (1-256).
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
@@ -152,7 +152,7 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
     for panel in Panel::BOTH {
         let side = panel.name();
         let lm_path = dir.join(format!("{side}_landmarks.json"));
-        let exact = cloth2tex_fit::inputs::read_labelme(&lm_path, 512, 512, &mut quiet)?;
+        let exact = cloth2tex_fit::read_labelme(&lm_path, 512, 512, &mut quiet)?;
         let noisy = exact.into_iter().map(|(l, p)| (l, (p + glam::Vec2::new(gauss(&mut rng), gauss(&mut rng)) * args.landmark_noise).clamp(glam::Vec2::ZERO, glam::Vec2::splat(512.0)))).collect();
         let noisy_path = dir.join(format!("{side}_landmarks_noisy.json"));
         write_labelme(&noisy_path, &noisy, &format!("{side}.png"), 512, 512)?;

@@ -6,16 +6,15 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use cloth2tex_fit::shard::{run_queue, take_shard};
-use cloth2tex_fit::FitConfig;
+use cloth2tex::staging::unwinding;
+use cloth2tex::{FitConfig, Garment, Inpaint, Options, Photo};
+use cloth2tex_fit::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use crate::fit_cmd::{fit_into, load_template, Show};
+use crate::fit_cmd::load_template;
 use crate::inpaint_args::InpaintArgs;
 use crate::item_lock::ItemLock;
-use crate::output::{staged, unwinding};
-use cloth2tex_inpaint::Method;
 
 /// Arguments of `cloth2tex batch`.
 #[derive(Args)]
@@ -33,7 +32,7 @@ pub struct BatchArgs {
     #[arg(long, default_value_t = 1, value_parser = crate::ranges::count(1, 256))]
     jobs: usize,
     /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
-    #[arg(long, value_parser = cloth2tex_fit::shard::parse_shard)]
+    #[arg(long, value_parser = cloth2tex_fit::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Phase II: inpainting.
     #[command(flatten)]
@@ -118,7 +117,7 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
 
 /// Fits one item into `out/<id>`; an item whose `report.json` exists is
 /// skipped, one that another run is fitting (its lock) is left to it.
-fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
+fn process(item: &Item, out: &Path, inpaint: &Inpaint) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
@@ -136,16 +135,13 @@ fn process(item: &Item, out: &Path, inpaint: &Method) -> Outcome {
     let result = unwinding(&dir, || -> Result<([f32; 2], Notes)> {
         let template = load_template(item.category.as_deref(), item.template.as_deref(), item.template_landmarks.as_deref())?;
         let d = FitConfig::default();
-        let config = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
-        let paths = [
-            Some(item.front.clone()),
-            Some(item.back.clone()),
-            item.front_mask.clone(),
-            item.back_mask.clone(),
-            item.front_landmarks.clone(),
-            item.back_landmarks.clone(),
-        ];
-        let fit = staged(&dir, |stage| fit_into(stage, &template, &paths, &config, inpaint, Show { bars: false, warnings: false }))?;
+        let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
+        let front = Photo::open(&item.front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref());
+        let back = Photo::open(&item.back).with_files(item.back_mask.as_deref(), item.back_landmarks.as_deref());
+        let options = Options { fit, inpaint: inpaint.clone() };
+        let garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
+        garment.save(&dir)?;
+        let fit = &garment.fit;
         Ok((fit.report.iou, (fit.report.review.reasons.clone(), fit.report.warnings.clone())))
     });
     match result {
@@ -173,7 +169,7 @@ pub fn run(args: BatchArgs) -> Result<()> {
     let bar = ProgressBar::new(items.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
         .with_prefix("batch");
-    let inpaint = args.inpaint.method()?;
+    let inpaint = args.inpaint.inpaint()?;
     let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out, &inpaint), |o: &Outcome| {
         bar.set_message(format!("{} {}", o.id, o.status));
         bar.inc(1);

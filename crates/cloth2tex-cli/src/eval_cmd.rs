@@ -16,7 +16,7 @@ use image::{imageops, GrayImage, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use crate::output::staged;
+use cloth2tex::staging::staged;
 
 /// Arguments of `cloth2tex eval`.
 #[derive(Args)]
@@ -30,14 +30,14 @@ pub struct EvalArgs {
     /// Texture recovery methods: `tps`, `phase1`.
     #[arg(long, value_delimiter = ',', default_value = "tps,phase1")]
     methods: Vec<String>,
-    /// Inpainting methods: `none`, `ns`, `pix2pixhd`.
-    #[arg(long, value_delimiter = ',', default_value = "none,ns,pix2pixhd")]
-    inpaint: Vec<String>,
-    /// The Pix2PixHD model.
-    #[arg(long, default_value = crate::inpaint_args::DEFAULT_MODEL)]
-    model: PathBuf,
-    /// Also fit the real pairs of this catalog folder (laid out like
-    /// `../shared/catalog`) and report their fit figures.
+    /// Inpainting methods, comma separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "none,ns,pix2pixhd")]
+    inpaint: Vec<crate::inpaint_args::InpaintArg>,
+    /// A Pix2PixHD model file (default: the shipped model, built in).
+    #[arg(long, value_name = "FILE")]
+    model: Option<PathBuf>,
+    /// Also fit the real pairs of this catalog folder (laid out as
+    /// `<category>/<id>/{front,back}.jpg` + masks + landmarks) and report their fit figures.
     #[arg(long)]
     real: Option<PathBuf>,
 }
@@ -162,7 +162,7 @@ fn grid(tiles: &[RgbaImage]) -> RgbaImage {
 /// Runs `cloth2tex eval`.
 pub fn run(args: EvalArgs) -> Result<()> {
     let list = samples(&args.data)?;
-    let methods = args.inpaint.iter().map(|n| crate::inpaint_args::method(n, &args.model)).collect::<Result<Vec<_>>>()?;
+    let methods = args.inpaint.iter().map(|n| n.method(args.model.as_deref())).collect::<Result<Vec<_>>>()?;
     let bar = ProgressBar::new(list.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg} ({eta})").expect("style").progress_chars("=> "))
         .with_prefix("eval");
@@ -210,7 +210,7 @@ pub fn run(args: EvalArgs) -> Result<()> {
         Some(root) => Some(crate::bench::real_pairs(root)?),
         None => None,
     };
-    staged(&args.out, |dir| {
+    staged(&args.out, |dir| -> Result<()> {
         for (cat, g) in &grids {
             g.save(dir.join(format!("grid_{cat}.png")))?;
         }

@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::output::process_gone;
+use cloth2tex::staging::process_gone;
 
 /// A held lock: the file `.ID.lock` in the output folder, holding the host
 /// name and the process id; removed when dropped.

@@ -1,7 +1,10 @@
-//! Pictures for people: the UV layout of a template and a front/back preview.
+//! Pictures for people: the UV layout of a template, a front/back preview
+//! and its labelled landmarks.
 
 use cloth2tex_mesh::{topology, Mesh, Panel, Template};
-use cloth2tex_raster::{draw, render, Material, OrthoCamera, RenderOptions};
+use std::collections::BTreeMap;
+
+use cloth2tex_raster::{draw, render, Material, OrthoCamera, Projection, RenderOptions};
 use glam::Vec2;
 use image::{imageops, Rgba, RgbaImage};
 
@@ -57,4 +60,30 @@ pub fn preview(mesh: &Mesh, texture: &RgbaImage, size: u32) -> RgbaImage {
         imageops::overlay(&mut out, &render(mesh, &cam, &opts), i as i64 * size as i64, 0);
     }
     out
+}
+
+/// Front and back views of `t` (each `size` square, shaded, on white) with
+/// every landmark as a dot and its label; also the front view's landmark
+/// positions (pixels of the front half).
+pub fn landmarks(t: &Template, size: u32) -> (RgbaImage, BTreeMap<String, Vec2>) {
+    let mut out = preview(&t.mesh, &RgbaImage::from_pixel(4, 4, Rgba([235, 235, 235, 255])), size);
+    let (lo, hi) = t.mesh.bounds();
+    let scale = (size / 200).max(1);
+    let mut front = BTreeMap::new();
+    for (i, view) in Panel::BOTH.into_iter().enumerate() {
+        let cam = OrthoCamera::framing(view, lo, hi, size, size, 0.05);
+        for (label, &v) in t.landmarks.view(view) {
+            let p = cam.project(t.mesh.positions[v as usize]).truncate();
+            if view == Panel::Front {
+                front.insert(label.clone(), p);
+            }
+            let at = p + Vec2::new((i as u32 * size) as f32, 0.0);
+            draw::disk(&mut out, at, 2.0 * scale as f32, LANDMARK);
+            // Labels sit beside their dot, toward the picture's inside.
+            let w = crate::lettering::width(label, scale) as f32;
+            let x = if p.x < size as f32 / 2.0 { at.x + 4.0 * scale as f32 } else { at.x - 4.0 * scale as f32 - w };
+            crate::lettering::text(&mut out, x.round() as i64, (at.y - 2.5 * scale as f32).round() as i64, label, scale, LANDMARK);
+        }
+    }
+    (out, front)
 }

@@ -7,7 +7,7 @@ use clap::Args;
 
 use cloth2tex_synthetic::Scene;
 
-use crate::output::staged;
+use cloth2tex::staging::staged;
 
 /// Arguments of `cloth2tex render`.
 #[derive(Args)]

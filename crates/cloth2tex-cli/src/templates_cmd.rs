@@ -1,13 +1,14 @@
-//! `cloth2tex templates ...`: list, export and landmark suggestion.
+//! `cloth2tex templates ...`: list, export, landmark pictures and landmark suggestion.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use clap::{Subcommand, ValueEnum};
+use cloth2tex::staging::{save_png, staged};
+use cloth2tex_fit::write_labelme;
 use cloth2tex_mesh::{io, landmarks, library, BuildOptions, Template};
 use serde::Serialize;
 
-use crate::output::{save_png, staged};
 use crate::pictures;
 
 /// Template subcommands.
@@ -45,6 +46,19 @@ pub enum TemplatesCommand {
         #[arg(long)]
         landmarks: Option<PathBuf>,
     },
+    /// Picture a category's landmarks (front and back, labelled) and write a
+    /// labelme file of its labels to start your own photos' from.
+    Landmarks {
+        /// Built-in category (see `templates list`).
+        name: String,
+        /// The picture (PNG).
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write a labelme JSON of the front view's labels, placed as on
+        /// the picture's front half (512 x 512): move them onto your photo.
+        #[arg(long, value_name = "FILE")]
+        labelme: Option<PathBuf>,
+    },
     /// Suggest a landmark JSON for your own mesh by transfer from a built-in template.
     SuggestLandmarks {
         /// Your template mesh (OBJ with UVs).
@@ -58,6 +72,9 @@ pub enum TemplatesCommand {
         out: PathBuf,
     },
 }
+
+/// Side of each view of the landmark picture (pixels).
+const LANDMARK_PICTURE: u32 = 512;
 
 /// Mesh file formats.
 #[derive(Clone, Copy, ValueEnum)]
@@ -90,6 +107,16 @@ pub fn run(cmd: TemplatesCommand) -> Result<()> {
                 _ => bail!("give a template name, or --obj with --landmarks"),
             };
             export(&template, &out, format)
+        }
+        TemplatesCommand::Landmarks { name, out, labelme } => {
+            let t = Template::builtin(&name, &BuildOptions::default())?;
+            let (picture, front) = pictures::landmarks(&t, LANDMARK_PICTURE);
+            picture.save(&out).with_context(|| format!("{}: cannot write", out.display()))?;
+            if let Some(path) = &labelme {
+                write_labelme(path, &front, "front.jpg", LANDMARK_PICTURE, LANDMARK_PICTURE).with_context(|| format!("{}: cannot write", path.display()))?;
+            }
+            println!("wrote the {} landmarks of {} to {}", front.len().max(t.landmarks.back.len()), t.name, out.display());
+            Ok(())
         }
         TemplatesCommand::SuggestLandmarks { obj, like, out } => {
             let reference = Template::builtin(&like, &BuildOptions::default())?;
@@ -135,7 +162,7 @@ fn list(json: bool, vertices: usize) -> Result<()> {
 
 fn export(t: &Template, out: &Path, format: Format) -> Result<()> {
     let texture = cloth2tex_raster::draw::checker_texture(1024, 32);
-    staged(out, |dir| {
+    staged(out, |dir| -> Result<()> {
         let save = |img: &image::RgbaImage, name: &str| {
             let path = dir.join(name);
             img.save(&path).with_context(|| format!("{}: cannot write", path.display()))

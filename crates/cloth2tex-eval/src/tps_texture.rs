@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use cloth2tex_fit::bake::{fill_holes, sample, UvRaster};
+use cloth2tex_fit::texture::{fill_holes, sample, UvRaster};
 use cloth2tex_mesh::{Panel, Template};
 use glam::{DVec2, Vec2};
 use image::{GrayImage, Luma, RgbImage, RgbaImage};

@@ -42,7 +42,7 @@ pub enum MaskSource {
     Auto,
 }
 
-/// Labels of the landmark vocabulary (`../shared/catalog/README.md`).
+/// Labels of the landmark vocabulary (`docs/landmarks.md`).
 pub const VOCABULARY: &[&str] = &[
     "ln", "rn", "mn", "lmn", "rmn", "lln", "rln", "lso", "rso", "lsi", "rsi", "leo", "lei", "reo", "rei", "lpo", "lpi", "rpo",
     "rpi", "lm", "rm", "lh", "rh", "lw", "mw", "rw", "cc", "llo", "lli", "rli", "rlo", "ll", "ml", "rl",
@@ -59,9 +59,10 @@ pub const MIN_SIDE: u32 = 32;
 /// Fewest garment pixels a mask must hold (a 16 x 16 square).
 pub const MIN_MASK_PIXELS: usize = 256;
 
-/// Decodes the image file at `path` whole, upright (its EXIF orientation
-/// applied) and within [`MAX_PIXELS`]; `warn` hears of an orientation applied.
-fn open(path: &Path, warn: &mut dyn FnMut(String)) -> Result<image::DynamicImage, FitError> {
+/// Decodes the image file at `path` (PNG, JPEG or WebP) whole, upright
+/// (its EXIF orientation applied) and within [`MAX_PIXELS`]; `warn` hears
+/// of an orientation applied.
+pub fn open_image(path: &Path, warn: &mut dyn FnMut(String)) -> Result<image::DynamicImage, FitError> {
     let bad = |m: String| FitError::Input(format!("{}: {m}", path.display()));
     if !path.is_file() {
         return Err(bad("no such file".into()));
@@ -100,8 +101,8 @@ impl View {
     /// a non-trivial one, else from automatic segmentation of the photo.
     /// `warn` receives messages about problems the run can live with.
     pub fn load(image: &Path, mask: Option<&Path>, landmarks: Option<&Path>, warn: &mut dyn FnMut(String)) -> Result<Self, FitError> {
-        let photo = open(image, warn)?;
-        let mask_img = mask.map(|m| open(m, warn).map(|i| (i.to_luma8(), m))).transpose()?;
+        let photo = open_image(image, warn)?;
+        let mask_img = mask.map(|m| open_image(m, warn).map(|i| (i.to_luma8(), m))).transpose()?;
         let mut view = Self::from_image(photo, image, mask_img.as_ref().map(|(m, p)| (m, *p)), warn)?;
         if let Some(p) = landmarks {
             view.landmarks = read_labelme(p, view.image.width(), view.image.height(), warn)?;

@@ -2,18 +2,33 @@
 //! (automatic scaling, then silhouette matching of the deformation graph)
 //! and recovers the UV texture from both views.
 
-pub mod adam;
-pub mod bake;
-pub mod deform;
-pub mod frame;
-pub mod inputs;
-pub mod mask_choice;
-pub mod optimize;
-pub mod regions;
-pub mod review;
-pub mod scaling;
-pub mod shard;
-pub mod silhouette;
+mod adam;
+mod bake;
+mod deform;
+mod frame;
+mod inputs;
+mod mask_choice;
+mod optimize;
+mod regions;
+mod review;
+mod scaling;
+mod shard;
+mod silhouette;
+
+/// Texture recovery pieces other crates build on (evaluation baselines,
+/// synthetic data): projecting photos into the UV texture, filling holes.
+pub mod texture {
+    pub use crate::bake::{bake, fill_holes, sample, Photo, UvRaster, MIN_FACING};
+}
+
+/// Inner pieces of the fit, public for this crate's own tests only: not a
+/// stable interface.
+#[doc(hidden)]
+pub mod pieces {
+    pub use crate::deform::{rotations, Deformer};
+    pub use crate::frame::WorkFrame;
+    pub use crate::scaling::mask_box;
+}
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -26,7 +41,10 @@ use image::{GrayImage, RgbaImage};
 use rayon::prelude::*;
 use serde::Serialize;
 
-pub use inputs::{MaskSource, View};
+pub use inputs::{jpeg_is_whole, open_image, read_labelme, write_labelme, MaskSource, View, MAX_PIXELS, MIN_MASK_PIXELS, MIN_SIDE, VOCABULARY};
+pub use mask_choice::{MAX_OUTLINE_SHARE, SWITCH_MARGIN};
+pub use review::Review;
+pub use shard::{parse_shard, run_queue, take_shard};
 
 /// Why a fit cannot run.
 #[derive(Debug, thiserror::Error)]

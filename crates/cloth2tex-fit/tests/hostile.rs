@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cloth2tex_fit::inputs::{jpeg_is_whole, View};
+use cloth2tex_fit::{jpeg_is_whole, View};
 use image::{GrayImage, Luma, Rgb, RgbImage};
 
 fn tmp(name: &str) -> PathBuf {
@@ -112,7 +112,7 @@ fn a_repeated_landmark_label_is_warned_about() {
     let lm = d.join("lm.json");
     std::fs::write(&lm, r#"{"shapes": [{"label": "lso", "points": [[1, 2]]}, {"label": "lso", "points": [[5, 6]]}]}"#).unwrap();
     let mut said = Vec::new();
-    let got = cloth2tex_fit::inputs::read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
+    let got = cloth2tex_fit::read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
     assert_eq!(got["lso"], glam::Vec2::new(5.0, 6.0));
     assert!(said.iter().any(|m| m.contains("lm.json") && m.contains("`lso` appears more than once")), "{said:?}");
 }

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use cloth2tex_fit::deform::{rotations, Deformer};
-use cloth2tex_fit::frame::WorkFrame;
-use cloth2tex_fit::inputs::{read_labelme, write_labelme, View};
+use cloth2tex_fit::pieces::{rotations, Deformer};
+use cloth2tex_fit::pieces::WorkFrame;
+use cloth2tex_fit::{read_labelme, write_labelme, View};
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Quat, Vec2, Vec3};
@@ -142,7 +142,7 @@ fn inputs_are_checked_with_clear_messages() {
 
 #[test]
 fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
-    use cloth2tex_fit::bake::{bake, Photo, UvRaster};
+    use cloth2tex_fit::texture::{bake, Photo, UvRaster};
     use cloth2tex_raster::{render, Material, RenderOptions};
     let t = Template::builtin("sweatshirt", &BuildOptions::default()).unwrap();
     let (lo, hi) = t.mesh.bounds();
@@ -217,7 +217,7 @@ fn the_template_undoes_a_shadow_pass_only_where_it_took_part_of_the_garment() {
     let mut view = rendered_views(&t.mesh, "choice").swap_remove(0);
     let (w, h) = view.mask.dimensions();
     let whole = view.mask.clone();
-    let (_, y0, _, y1) = cloth2tex_fit::scaling::mask_box(&whole);
+    let (_, y0, _, y1) = cloth2tex_fit::pieces::mask_box(&whole);
     // The shadow pass took the lower third (a white hem on white) ...
     let cut = GrayImage::from_fn(w, h, |x, y| if (y as f32) < y0 + 0.67 * (y1 - y0) { *whole.get_pixel(x, y) } else { Luma([0]) });
     // ... or only a halo around the garment (a real shadow).

@@ -5,7 +5,7 @@ use crate::Error;
 
 macro_rules! builtin {
     ($($name:literal),* $(,)?) => {
-        &[$(($name, include_str!(concat!("../../../templates/", $name, ".toml")))),*]
+        &[$(($name, include_str!(concat!("../templates/", $name, ".toml")))),*]
     };
 }
 

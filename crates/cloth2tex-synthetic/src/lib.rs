@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use cloth2tex_fit::inputs::write_labelme;
+use cloth2tex_fit::write_labelme;
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, BuildOptions, Mesh, Panel, Template};
 use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
@@ -124,7 +124,7 @@ impl Scene {
                 .with_context(|| format!("{}: cannot write", path.display()))?;
         }
         cloth2tex_mesh::io::obj::write(&self.mesh, dir, "garment", Some("texture.png"))?;
-        let uv = cloth2tex_fit::bake::UvRaster::new(&self.mesh, texture_size).used();
+        let uv = cloth2tex_fit::texture::UvRaster::new(&self.mesh, texture_size).used();
         let path = dir.join("uv_mask.png");
         uv.save(&path).with_context(|| format!("{}: cannot write", path.display()))?;
         let info = Cameras { front: self.cameras[0], back: self.cameras[1], pose: &self.pose };

@@ -7,32 +7,42 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-/// Builds binary `bin` of `package` (same profile and target folder as the
-/// tests, so the dependencies compiled for the tests are reused) and
-/// returns its path.
-pub fn build(package: &str, bin: &str) -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.args(["build", "--quiet", "-p", package, "--bin", bin]);
-    let release = profile_dir.file_name().is_some_and(|n| n == "release");
-    cmd.args(["--profile", if release { "release" } else { "test" }]);
-    let status = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).status().expect("run cargo build");
-    assert!(status.success(), "building {bin} failed");
+/// Builds every binary and example of the workspace once (same profile,
+/// target folder and feature set as `cargo test --workspace`, so the
+/// dependencies compiled for the tests are reused, burn included) and
+/// returns the path of binary `bin`.
+pub fn build(bin: &str) -> PathBuf {
+    static BUILT: OnceLock<PathBuf> = OnceLock::new();
+    let profile_dir = BUILT.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test binary path");
+        let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf();
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.args(["build", "--quiet", "--workspace", "--bins", "--examples"]);
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        cmd.args(["--profile", if release { "release" } else { "test" }]);
+        let status = cmd.current_dir(env!("CARGO_MANIFEST_DIR")).status().expect("run cargo build");
+        assert!(status.success(), "building the workspace's binaries failed");
+        profile_dir
+    });
     profile_dir.join(bin)
+}
+
+/// Path of example `name` (built with the binaries).
+pub fn example(name: &str) -> PathBuf {
+    build("examples").join(name)
 }
 
 /// Path of the `cloth2tex` binary, built once if it is missing or stale.
 pub fn binary() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| build("cloth2tex-cli", "cloth2tex"))
+    BIN.get_or_init(|| build("cloth2tex"))
 }
 
 /// Path of the `xtask` binary, built once if it is missing or stale.
 pub fn xtask() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| build("xtask", "xtask"))
+    BIN.get_or_init(|| build("xtask"))
 }
 
 /// Whether Blender runs here (`$BLENDER` or `blender` on the PATH); says
@@ -89,4 +99,32 @@ pub fn rendered_pair(dir: &Path, template: &str, size: u32) -> PathBuf {
     let out = run(&["render", "--template", template, "--texture", tex.to_str().unwrap(), "--size", &size.to_string(), "--out", pair.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     pair
+}
+
+/// Checks the glTF file at `path` with the Khronos glTF validator and
+/// asserts no errors and no warnings. The validator is the npm package
+/// `gltf-validator`, looked up under `$GLTF_VALIDATOR_NODE_PATH` (else
+/// `~/.cache/cloth2tex-node/node_modules`, where `.ci/run` installs it);
+/// says SKIPPED where Node or the package is missing.
+pub fn assert_valid_gltf(path: &Path) {
+    let modules = std::env::var_os("GLTF_VALIDATOR_NODE_PATH")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/cloth2tex-node/node_modules")));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("gltf/validate.js");
+    let mut cmd = Command::new("node");
+    cmd.arg(&script).arg(path);
+    if let Some(m) = &modules {
+        cmd.env("NODE_PATH", m);
+    }
+    let Ok(out) = cmd.output() else {
+        eprintln!("SKIPPED glTF validation of {}: Node not found (apt-get install nodejs)", path.display());
+        return;
+    };
+    if out.status.code() == Some(2) {
+        eprintln!("SKIPPED glTF validation of {}: {}", path.display(), String::from_utf8_lossy(&out.stderr).trim());
+        return;
+    }
+    assert!(out.status.success(), "validating {}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the validator's summary");
+    assert_eq!((report["errors"].as_u64(), report["warnings"].as_u64()), (Some(0), Some(0)), "{}: {}", path.display(), report["messages"]);
 }

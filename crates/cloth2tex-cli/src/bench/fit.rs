@@ -1,5 +1,5 @@
 //! `cloth2tex bench fit` and `bench auto`: Phase I on every pair of a
-//! catalog folder laid out like `../shared/catalog` (`<category>/<id>/front.jpg`,
+//! catalog folder of real photos (`<category>/<id>/front.jpg`,
 //! hand-made masks, hand-placed landmarks), either with those masks and
 //! landmarks as inputs or from the bare photos (automatic masks and
 //! landmarks, scored against the hand-made ones).
@@ -17,7 +17,6 @@ use glam::Vec2;
 use image::GrayImage;
 use serde::Serialize;
 
-use crate::fit_cmd::write_outputs;
 
 /// Figures of one pair, front and back.
 #[derive(Serialize)]
@@ -95,11 +94,13 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let seconds = start.elapsed().as_secs_f64();
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
+        let garment = cloth2tex::Garment::complete(fit, [front.into_owned(), back.into_owned()], None);
         if let Some(o) = out {
             let d = o.join(&pair);
             std::fs::create_dir_all(&d)?;
-            write_outputs(&d, &fit, &front, &back, None)?;
+            garment.write_into(&d)?;
         }
+        let (fit, [front, back]) = (&garment.fit, &garment.views);
         let (masks, truths, views) = ([&front_mask, &back_mask], [&front_lm, &back_lm], [&front, &back]);
         let err: [Option<f32>; 2] = std::array::from_fn(|i| mean_distance(&fit.landmarks[i], truths[i]));
         // Renders on white, as the catalog photos are.

@@ -5,14 +5,14 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use cloth2tex_fit::bake::UvRaster;
+use cloth2tex_fit::texture::UvRaster;
 use cloth2tex_inpaint::{inpaint, Method};
 use cloth2tex_mesh::{BuildOptions, Template};
 use cloth2tex_synthetic::pattern_texture;
 use image::{GrayImage, Luma};
 
 /// Median milliseconds per `size` x `size` texture of each method in `names`.
-pub fn run(names: &[String], model: &Path, size: u32, runs: usize) -> Result<Vec<(String, f64)>> {
+pub fn run(names: &[crate::inpaint_args::InpaintArg], model: Option<&Path>, size: u32, runs: usize) -> Result<Vec<(String, f64)>> {
     let t = Template::builtin("tshirt", &BuildOptions::default())?;
     let panels = UvRaster::new(&t.mesh, size).used();
     // Holes: discs of a tenth of the side on a coarse grid, like occluded patches.
@@ -30,7 +30,7 @@ pub fn run(names: &[String], model: &Path, size: u32, runs: usize) -> Result<Vec
     }
     let mut out = Vec::new();
     for n in names {
-        let method: Method = crate::inpaint_args::method(n, model)?;
+        let method: Method = n.method(model)?;
         let times: Vec<f64> = (0..runs.max(1))
             .map(|_| {
                 let start = Instant::now();
@@ -38,7 +38,7 @@ pub fn run(names: &[String], model: &Path, size: u32, runs: usize) -> Result<Vec
                 start.elapsed().as_secs_f64() * 1e3
             })
             .collect();
-        out.push((n.clone(), super::median(times)));
+        out.push((method.name().to_string(), super::median(times)));
     }
     Ok(out)
 }

@@ -34,7 +34,7 @@ pub enum BenchCommand {
     /// price strips, logos, tinted and gradient grounds, shadows, JPEG).
     Segment {
         /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
-        #[arg(long, default_value = "../shared/catalog")]
+        #[arg(long)]
         catalog: std::path::PathBuf,
         /// Composites per pair (0-1000; the background kinds in turn).
         #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
@@ -67,7 +67,7 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
         steps: usize,
         /// Optimiser of silhouette matching (`regional`, `uniform`, `adam`).
-        #[arg(long, default_value = "regional")]
+        #[arg(long, default_value = "regional", value_parser = crate::optimizer_arg::parser())]
         optimizer: cloth2tex_fit::Optimizer,
         /// Print one JSON object.
         #[arg(long)]
@@ -76,11 +76,11 @@ pub enum BenchCommand {
     /// Time each inpainting method on one texture with holes.
     Inpaint {
         /// Methods, comma separated.
-        #[arg(long, value_delimiter = ',', default_value = "ns,pix2pixhd")]
-        methods: Vec<String>,
-        /// The Pix2PixHD model.
-        #[arg(long, default_value = crate::inpaint_args::DEFAULT_MODEL)]
-        model: std::path::PathBuf,
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "ns,pix2pixhd")]
+        methods: Vec<crate::inpaint_args::InpaintArg>,
+        /// A Pix2PixHD model file (default: the shipped model, built in).
+        #[arg(long, value_name = "FILE")]
+        model: Option<std::path::PathBuf>,
         /// Side of the texture (pixels, 16-4096).
         #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=4096))]
         size: u32,
@@ -106,13 +106,13 @@ pub enum BenchCommand {
 #[derive(clap::Args)]
 pub struct CatalogArgs {
     /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks + landmarks.
-    #[arg(long, default_value = "../shared/catalog")]
+    #[arg(long)]
     catalog: std::path::PathBuf,
     /// Silhouette-matching steps.
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().steps)]
     steps: usize,
     /// Optimiser of silhouette matching (`regional`, `uniform`, `adam`).
-    #[arg(long, default_value = "regional")]
+    #[arg(long, default_value = "regional", value_parser = crate::optimizer_arg::parser())]
     optimizer: cloth2tex_fit::Optimizer,
     /// Working resolution of silhouette matching (pixels).
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().work_size)]
@@ -220,7 +220,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             Ok(())
         }
         BenchCommand::Inpaint { methods, model, size, runs, json } => {
-            let rows = inpaint::run(&methods, &model, size, runs)?;
+            let rows = inpaint::run(&methods, model.as_deref(), size, runs)?;
             if json {
                 let map: serde_json::Map<String, serde_json::Value> = rows.iter().map(|(k, v)| (format!("{k}_{size}_ms"), (*v).into())).collect();
                 println!("{}", serde_json::Value::Object(map));

@@ -43,7 +43,7 @@ impl GeneratorConfig {
 }
 
 impl Default for GeneratorConfig {
-    /// The size trained on this 2-core machine (about 0.3 M parameters).
+    /// The shipped model's shape: small enough to train on a CPU.
     fn default() -> Self {
         GeneratorConfig { channels: 16, downsamplings: 3, blocks: 3 }
     }

@@ -43,9 +43,8 @@ fn error(path: &Path, message: impl ToString) -> ModelError {
     ModelError::File { path: path.to_path_buf(), message: message.to_string() }
 }
 
-/// The `__metadata__` table of a SafeTensors file.
-fn metadata(path: &Path) -> Result<serde_json::Value, ModelError> {
-    let bytes = std::fs::read(path).map_err(|e| error(path, format!("cannot read: {e}")))?;
+/// The `__metadata__` table of the SafeTensors file `bytes` (named `path` in messages).
+fn metadata(bytes: &[u8], path: &Path) -> Result<serde_json::Value, ModelError> {
     let n = bytes.get(..8).map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")) as usize).ok_or_else(|| error(path, "not a SafeTensors file (too short)"))?;
     let header = bytes.get(8..8 + n).ok_or_else(|| error(path, "not a SafeTensors file (truncated header)"))?;
     let v: serde_json::Value = serde_json::from_slice(header).map_err(|e| error(path, format!("not a SafeTensors file ({e})")))?;
@@ -74,7 +73,14 @@ impl Pix2PixHd {
 
     /// Loads a model saved by [`Pix2PixHd::save`] onto the Flex CPU backend.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
-        let meta = metadata(path)?;
+        let bytes = std::fs::read(path).map_err(|e| error(path, format!("cannot read: {e}")))?;
+        Self::from_bytes(bytes, path)
+    }
+
+    /// Loads a model from the bytes of a model file (named `path` in
+    /// messages) onto the Flex CPU backend.
+    pub fn from_bytes(bytes: Vec<u8>, path: &Path) -> Result<Self, ModelError> {
+        let meta = metadata(&bytes, path)?;
         let text = meta[CONFIG_KEY].as_str().ok_or_else(|| error(path, format!("no `{CONFIG_KEY}` metadata: not a cloth2tex inpainting model")))?;
         let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| error(path, format!("bad `{CONFIG_KEY}` metadata: {e}")))?;
         let band = meta[BAND_KEY].as_str().and_then(|b| b.parse().ok()).ok_or_else(|| error(path, format!("no `{BAND_KEY}` metadata")))?;
@@ -87,7 +93,7 @@ impl Pix2PixHd {
         }
         let device = Device::flex();
         let mut generator = Generator::new(&config, &device);
-        let mut store = SafetensorsStore::from_file(path);
+        let mut store = SafetensorsStore::from_bytes(Some(bytes));
         generator.load_from(&mut store).map_err(|e| error(path, format!("weights do not fit the generator: {e:?}")))?;
         Ok(Pix2PixHd { generator, config, band, resolution, device })
     }

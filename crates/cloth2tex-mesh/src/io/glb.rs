@@ -73,8 +73,13 @@ impl Builder {
     }
 }
 
+/// The glTF extension of materials that viewers must not light.
+pub const UNLIT: &str = "KHR_materials_unlit";
+
 /// Writes `mesh` as a .glb; `texture_png` (PNG bytes) becomes the base
-/// colour texture and `blendshapes` become named morph targets.
+/// colour texture of an unlit material (`KHR_materials_unlit`: the texture
+/// is baked from photos, which already hold the light) and `blendshapes`
+/// become named morph targets.
 pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: Option<&[u8]>) -> Result<(), Error> {
     // glTF needs one index per vertex: split welded vertices at UV seams.
     let mut corner_of: HashMap<(u32, u32), u32> = HashMap::new();
@@ -140,6 +145,8 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
         m.pbr_metallic_roughness.base_color_texture =
             Some(json::texture::Info { index: texture, tex_coord: 0, extensions: None, extras: Default::default() });
         m.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.0);
+        m.extensions = Some(json::extensions::material::Material { unlit: Some(json::extensions::material::Unlit {}), ..Default::default() });
+        b.root.extensions_used.push(UNLIT.into());
         b.root.push(m)
     });
 

@@ -1,67 +1,87 @@
 //! Writing an output folder all at once: files go to a hidden staging
 //! folder beside it and move into place only when everything succeeded.
 
+use std::error::Error as StdError;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use crate::Error;
+
+/// A boxed error of any kind, as `write` closures may return.
+type AnyError = Box<dyn StdError + Send + Sync>;
 
 /// Runs `write` on a fresh staging folder, then moves its files into `dir`
 /// (created if needed; files and folders of an earlier run are replaced).
 /// On failure, a panic inside `write` included (it becomes an error), the
 /// staging folder is removed and `dir` is left as it was. Staging folders
 /// of `dir` left by runs whose process is gone (killed, crashed) are
-/// removed first.
-pub fn staged<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
+/// removed first. Messages name `dir`, never the staging folder.
+pub fn staged<T, E: Into<AnyError>>(dir: &Path, write: impl FnOnce(&Path) -> Result<T, E>) -> Result<T, Error> {
+    let fail = |m: String| Error::Output(m);
     if dir.exists() && !dir.is_dir() {
-        bail!("{}: exists and is not a folder", dir.display());
+        return Err(fail(format!("{}: exists and is not a folder", dir.display())));
     }
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&parent).with_context(|| format!("{}: cannot create folder", parent.display()))?;
+    std::fs::create_dir_all(&parent).map_err(|e| fail(format!("{}: cannot create folder ({e})", parent.display())))?;
     let name = dir.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
     remove_stale_stages(&parent, &name);
     // An existing output folder that cannot be written is found now, not after the work.
     if dir.is_dir() {
         let probe = dir.join(format!(".cloth2tex-write-test-{}", std::process::id()));
-        std::fs::write(&probe, b"").with_context(|| format!("{}: cannot write here", dir.display()))?;
+        std::fs::write(&probe, b"").map_err(|e| fail(format!("{}: cannot write here ({e})", dir.display())))?;
         let _ = std::fs::remove_file(&probe);
     }
     let stage = parent.join(format!(".{name}.partial-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&stage);
-    std::fs::create_dir(&stage).with_context(|| format!("{}: cannot write here", parent.display()))?;
-    let written = unwinding(dir, || write(&stage));
-    let result = written.and_then(|value| {
-        if dir.exists() {
-            for entry in std::fs::read_dir(&stage)? {
-                let entry = entry?;
-                let target = dir.join(entry.file_name());
-                // A folder of an earlier run is replaced whole (rename cannot merge).
-                if target.is_dir() {
-                    std::fs::remove_dir_all(&target).with_context(|| format!("{}: cannot replace", target.display()))?;
-                }
-                std::fs::rename(entry.path(), &target).with_context(|| format!("{}: cannot write here", dir.display()))?;
-            }
-        } else {
-            std::fs::rename(&stage, dir).with_context(|| format!("{}: cannot create folder", dir.display()))?;
-        }
-        Ok(value)
-    });
+    std::fs::create_dir(&stage).map_err(|e| fail(format!("{}: cannot write here ({e})", parent.display())))?;
+    let written = unwinding(dir, || write(&stage).map_err(|e| Error::Output(chain(&*e.into()))));
+    let result = written.and_then(|value| move_into(&stage, dir).map(|()| value));
     let _ = std::fs::remove_dir_all(&stage);
-    // Messages name the user's folder, not the staging one.
-    result.map_err(|e| {
-        let (stage, dir) = (stage.display().to_string(), dir.display().to_string());
-        anyhow::anyhow!(e.chain().map(|c| c.to_string().replace(&stage, &dir)).collect::<Vec<_>>().join(": "))
+    let (from, to) = (stage.display().to_string(), dir.display().to_string());
+    result.map_err(|e| match e {
+        Error::Output(m) => Error::Output(m.replace(&from, &to)),
+        other => Error::Output(other.to_string().replace(&from, &to)),
     })
+}
+
+/// Moves the files of `stage` into `dir` (or `stage` itself, when `dir` is new).
+fn move_into(stage: &Path, dir: &Path) -> Result<(), Error> {
+    let io = |path: &Path, what: &str, e: std::io::Error| Error::Output(format!("{}: {what} ({e})", path.display()));
+    if !dir.exists() {
+        return std::fs::rename(stage, dir).map_err(|e| io(dir, "cannot create folder", e));
+    }
+    for entry in std::fs::read_dir(stage).map_err(|e| io(stage, "cannot read", e))? {
+        let entry = entry.map_err(|e| io(stage, "cannot read", e))?;
+        let target = dir.join(entry.file_name());
+        // A folder of an earlier run is replaced whole (rename cannot merge).
+        if target.is_dir() {
+            std::fs::remove_dir_all(&target).map_err(|e| io(&target, "cannot replace", e))?;
+        }
+        std::fs::rename(entry.path(), &target).map_err(|e| io(dir, "cannot write here", e))?;
+    }
+    Ok(())
+}
+
+/// An error and its sources, joined by ": ".
+pub fn chain(e: &(dyn StdError + 'static)) -> String {
+    let mut parts = vec![e.to_string()];
+    let mut source = e.source();
+    while let Some(s) = source {
+        parts.push(s.to_string());
+        source = s.source();
+    }
+    parts.join(": ")
 }
 
 /// Runs `work`, turning a panic inside it into an error about `subject`
 /// (a bug, but one that must not end a batch or leave files behind).
-pub fn unwinding<T>(subject: &Path, work: impl FnOnce() -> Result<T>) -> Result<T> {
+pub fn unwinding<T, E: From<Error>>(subject: &Path, work: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|panic| {
         let what = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-        bail!("{}: internal error ({}): this is a bug, please report it", subject.display(), what.unwrap_or_else(|| "a panic".into()))
+        let what = what.unwrap_or_else(|| "a panic".into());
+        Err(Error::Output(format!("{}: internal error ({what}): this is a bug, please report it", subject.display())).into())
     })
 }
 
@@ -88,10 +108,10 @@ fn remove_stale_stages(parent: &Path, name: &str) {
 
 /// Writes `img` as PNG to `path` and returns the encoded bytes (for
 /// embedding the same image elsewhere, such as a GLB, without reading it back).
-pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>> {
+pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>, Error> {
     let mut png = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
-    std::fs::write(path, &png).with_context(|| format!("{}: cannot write", path.display()))?;
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| Error::write(path, e))?;
+    std::fs::write(path, &png).map_err(|e| Error::write(path, e))?;
     Ok(png)
 }
 
@@ -109,8 +129,8 @@ mod tests {
         let (stale, live) = (root.join(".item.partial-4294967290"), root.join(".item.partial-1"));
         std::fs::create_dir_all(&stale).unwrap();
         std::fs::create_dir_all(&live).unwrap();
-        let err = staged(&dir, |stage| -> Result<()> {
-            std::fs::write(stage.join("half.txt"), "half")?;
+        let err = staged(&dir, |stage| -> Result<(), Error> {
+            std::fs::write(stage.join("half.txt"), "half").unwrap();
             panic!("boom");
         })
         .unwrap_err();
@@ -121,9 +141,9 @@ mod tests {
         let names: Vec<String> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
         assert!(!names.iter().any(|n| n.ends_with(&format!("partial-{}", std::process::id()))), "{names:?}");
         // Errors name the user's folder, not the staging one.
-        let err = staged(&dir, |stage| -> Result<()> { bail!("{}: cannot write", stage.join("texture.png").display()) }).unwrap_err();
-        assert_eq!(err.to_string(), format!("{}: cannot write", dir.join("texture.png").display()));
-        staged(&dir, |stage| Ok(std::fs::write(stage.join("whole.txt"), "whole")?)).unwrap();
+        let err = staged(&dir, |stage| Err(Error::write(&stage.join("texture.png"), "disk full"))).map(|()| ()).unwrap_err();
+        assert_eq!(err.to_string(), format!("{}: cannot write (disk full)", dir.join("texture.png").display()));
+        staged(&dir, |stage| std::fs::write(stage.join("whole.txt"), "whole")).unwrap();
         assert_eq!(std::fs::read_to_string(dir.join("whole.txt")).unwrap(), "whole");
         std::fs::remove_dir_all(&root).unwrap();
     }

@@ -1,0 +1,164 @@
+//! A finished garment: the fit, its completed texture and every output writer.
+
+use std::path::Path;
+use std::time::Instant;
+
+use cloth2tex_fit::{write_labelme, Event, Fit, Fitter, Report, View};
+use cloth2tex_inpaint::{inpaint, Method};
+use cloth2tex_mesh::{io, Panel, Template};
+use image::{GrayImage, RgbaImage};
+
+use crate::staging::{save_png, staged};
+use crate::{Error, Options, Photo};
+
+/// What Phase II did to the texture.
+#[derive(Clone, Debug)]
+pub struct Inpainting {
+    /// The method's name (`pix2pixhd`, `ns`, `none`).
+    pub method: &'static str,
+    /// Seconds it took.
+    pub seconds: f64,
+}
+
+/// A textured 3D garment fitted to a photo pair.
+pub struct Garment {
+    /// The fit: mesh, texture (completed by Phase II), cameras, renders,
+    /// landmarks and report.
+    pub fit: Fit,
+    /// The front and back views as fitted (their masks as chosen).
+    pub views: [View; 2],
+    /// Phase I's texture, before inpainting (holes transparent).
+    pub coarse: RgbaImage,
+    /// What Phase II did, where it ran.
+    pub inpainting: Option<Inpainting>,
+}
+
+impl Garment {
+    /// Fits `template` to the `front` and `back` photos (Phase I) and
+    /// completes the texture (Phase II).
+    pub fn fit(template: &Template, front: Photo, back: Photo, options: &Options) -> Result<Self, Error> {
+        Self::fit_with_events(template, &front, &back, options, &mut |_| {})
+    }
+
+    /// As [`Garment::fit`], telling `events` of each stage, step and warning
+    /// (for progress bars and logs).
+    pub fn fit_with_events(template: &Template, front: &Photo, back: &Photo, options: &Options, events: &mut dyn FnMut(Event)) -> Result<Self, Error> {
+        options.fit.check()?;
+        let method = options.inpaint.method()?;
+        // Warnings of reading the inputs are told and go into the report.
+        let mut read_warnings = Vec::new();
+        let mut warn = |m: String| {
+            events(Event::Warning(m.clone()));
+            read_warnings.push(m);
+        };
+        let (front, back) = (front.view(&mut warn)?, back.view(&mut warn)?);
+        let fitter = Fitter::new(options.fit.clone());
+        // The automatic masks the template explains best, also in the outputs.
+        let [front, back] = fitter.best_masks(template, &front, &back).map(|v| v.into_owned());
+        let mut fit = fitter.fit(template, &front, &back, events)?;
+        fit.report.warnings.splice(0..0, read_warnings);
+        Ok(Self::complete(fit, [front, back], Some(&method)))
+    }
+
+    /// A garment of a finished Phase I `fit` of `views`, its texture
+    /// completed by `method` (none: left as Phase I made it).
+    pub fn complete(mut fit: Fit, views: [View; 2], method: Option<&Method>) -> Self {
+        let coarse = fit.texture.clone();
+        let inpainting = method.map(|m| {
+            let start = Instant::now();
+            fit.texture = inpaint(&coarse, &fit.observed, &panels(&coarse), m);
+            Inpainting { method: m.name(), seconds: start.elapsed().as_secs_f64() }
+        });
+        Garment { fit, views, coarse, inpainting }
+    }
+
+    /// The fit's figures.
+    pub fn report(&self) -> &Report {
+        &self.fit.report
+    }
+
+    /// The finished UV texture.
+    pub fn texture(&self) -> &RgbaImage {
+        &self.fit.texture
+    }
+
+    /// The report as written to `report.json` (with Phase II's entry).
+    pub fn report_json(&self) -> serde_json::Value {
+        let mut report = serde_json::to_value(&self.fit.report).expect("the report serialises");
+        if let Some(p) = &self.inpainting {
+            report["inpainting"] = serde_json::json!({"method": p.method, "seconds": p.seconds});
+        }
+        report
+    }
+
+    /// Writes every output into the folder `dir`, all at once: nothing of
+    /// it is left half-written on failure (see [`staged`]).
+    pub fn save(&self, dir: impl AsRef<Path>) -> Result<(), Error> {
+        staged(dir.as_ref(), |stage| self.write_into(stage))
+    }
+
+    /// Writes every output into the existing folder `dir`, file by file:
+    /// `garment.glb`, `garment.obj` (+ `.mtl`), `texture.png`,
+    /// `texture_coarse.png`, `observed_mask.png`, `front_render.png`,
+    /// `back_render.png`, `overlay.png`, `front_mask.png`, `back_mask.png`,
+    /// `front_landmarks.json`, `back_landmarks.json` and `report.json`.
+    pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
+        let fit = &self.fit;
+        let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
+            let path = dir.join(name);
+            img(&path).map_err(|e| Error::write(&path, e))
+        };
+        let png = save_png(&fit.texture, &dir.join("texture.png"))?;
+        save(&|p| fit.observed.save(p), "observed_mask.png")?;
+        save(&|p| fit.renders[0].save(p), "front_render.png")?;
+        save(&|p| fit.renders[1].save(p), "back_render.png")?;
+        save(&|p| crate::overlay::overlay(fit, &self.views).save(p), "overlay.png")?;
+        self.write_obj(dir, "garment")?;
+        self.write_glb(&dir.join("garment.glb"), &png)?;
+        for (i, view) in self.views.iter().enumerate() {
+            let side = Panel::BOTH[i].name();
+            save(&|p| view.mask.save(p), &format!("{side}_mask.png"))?;
+            let name = view.source.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+            let path = dir.join(format!("{side}_landmarks.json"));
+            write_labelme(&path, &fit.landmarks[i], &name, view.image.width(), view.image.height()).map_err(|e| Error::write(&path, e))?;
+        }
+        if self.inpainting.is_some() {
+            save(&|p| self.coarse.save(p), "texture_coarse.png")?;
+        }
+        let path = dir.join("report.json");
+        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
+        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
+    }
+
+    /// Writes the textured garment as one binary glTF file (texture embedded).
+    pub fn save_glb(&self, path: impl AsRef<Path>) -> Result<(), Error> {
+        let mut png = Vec::new();
+        self.fit.texture.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| Error::write(path.as_ref(), e))?;
+        self.write_glb(path.as_ref(), &png)
+    }
+
+    /// Writes `NAME.obj`, `NAME.mtl` and `texture.png` into the folder `dir`.
+    pub fn save_obj(&self, dir: impl AsRef<Path>, name: &str) -> Result<(), Error> {
+        save_png(&self.fit.texture, &dir.as_ref().join("texture.png"))?;
+        self.write_obj(dir.as_ref(), name)
+    }
+
+    /// Writes the finished UV texture as PNG.
+    pub fn save_texture(&self, path: impl AsRef<Path>) -> Result<(), Error> {
+        save_png(&self.fit.texture, path.as_ref()).map(|_| ())
+    }
+
+    fn write_obj(&self, dir: &Path, name: &str) -> Result<(), Error> {
+        // Mesh errors name their file.
+        io::obj::write(&self.fit.mesh, dir, name, Some("texture.png")).map_err(|e| Error::Output(e.to_string()))
+    }
+
+    fn write_glb(&self, path: &Path, png: &[u8]) -> Result<(), Error> {
+        io::glb::write(path, &self.fit.mesh, &[], Some(png)).map_err(|e| Error::Output(e.to_string()))
+    }
+}
+
+/// The UV panels of a recovered texture: its opaque texels.
+pub fn panels(texture: &RgbaImage) -> GrayImage {
+    GrayImage::from_fn(texture.width(), texture.height(), |x, y| image::Luma([if texture.get_pixel(x, y)[3] > 0 { 255 } else { 0 }]))
+}
