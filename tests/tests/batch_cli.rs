@@ -82,6 +82,10 @@ fn files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
                 continue;
             }
             let name = e.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            // The pages show timings and the command line (its output folder).
+            if name.ends_with(".html") {
+                continue;
+            }
             let mut bytes = std::fs::read(&e).unwrap();
             if name.ends_with("report.json") {
                 let mut v = json(&e);

@@ -75,6 +75,13 @@ fn gen_data_makes_a_complete_resumable_deterministic_set() {
     assert!(run(args(&out_b, "tshirt")).status.success());
     let fine = |d: &std::path::Path| std::fs::read(d.join("tshirt/tshirt-test-00000/fine.png")).unwrap();
     assert_eq!(fine(&out_a), fine(&out_b), "same seed, same texture");
+    // The set evaluates, and its report is a page too.
+    let eval = dir.join("eval");
+    let out = common::run(&["eval", "--data", out_a.to_str().unwrap(), "--out", eval.to_str().unwrap(), "--inpaint", "none,ns", "--methods", "phase1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let page = std::fs::read_to_string(eval.join("report.html")).unwrap();
+    assert!(page.contains("<table>") && page.contains("grid_tshirt.png"), "{page}");
+    common::check_page(&eval.join("report.html"), "table");
 }
 
 #[test]

@@ -7,13 +7,14 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex::staging::unwinding;
-use cloth2tex::{FitConfig, Garment, Inpaint, Options, Photo};
+use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo};
 use cloth2tex_fit::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use crate::fit_cmd::load_template;
 use crate::inpaint_args::InpaintArgs;
+use crate::page_args::PageArgs;
 use crate::item_lock::ItemLock;
 
 /// Arguments of `cloth2tex batch`.
@@ -37,6 +38,9 @@ pub struct BatchArgs {
     /// Phase II: inpainting.
     #[command(flatten)]
     inpaint: InpaintArgs,
+    /// The HTML pages.
+    #[command(flatten)]
+    page: PageArgs,
 }
 
 /// One manifest line (an unknown field, a misspelt column, is an error).
@@ -117,7 +121,7 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
 
 /// Fits one item into `out/<id>`; an item whose `report.json` exists is
 /// skipped, one that another run is fitting (its lock) is left to it.
-fn process(item: &Item, out: &Path, inpaint: &Inpaint) -> Outcome {
+fn process(item: &Item, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
@@ -139,7 +143,8 @@ fn process(item: &Item, out: &Path, inpaint: &Inpaint) -> Outcome {
         let front = Photo::open(&item.front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref());
         let back = Photo::open(&item.back).with_files(item.back_mask.as_deref(), item.back_landmarks.as_deref());
         let options = Options { fit, inpaint: inpaint.clone() };
-        let garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
+        let mut garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
+        garment.page = page.clone();
         garment.save(&dir)?;
         let fit = &garment.fit;
         Ok((fit.report.iou, (fit.report.review.reasons.clone(), fit.report.warnings.clone())))
@@ -170,15 +175,28 @@ pub fn run(args: BatchArgs) -> Result<()> {
         .with_style(ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg} ({elapsed}, eta {eta})").expect("style").progress_chars("=> "))
         .with_prefix("batch");
     let inpaint = args.inpaint.inpaint()?;
-    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out, &inpaint), |o: &Outcome| {
+    let page = args.page.page();
+    // The gallery covers every item of the folder, and follows the run.
+    let gallery = std::sync::Mutex::new(Gallery::scan(&args.out));
+    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out, &inpaint, &page), |o: &Outcome| {
         bar.set_message(format!("{} {}", o.id, o.status));
         bar.inc(1);
+        let mut g = gallery.lock().expect("no gallery update panicked");
+        match (o.status, &o.error) {
+            ("done" | "skipped", _) => g.done(&o.id),
+            ("failed", Some(e)) => g.failed(&o.id, e),
+            _ => {}
+        }
+        if let Err(e) = g.write(false) {
+            bar.println(format!("warning: {e}"));
+        }
     });
     bar.finish();
+    gallery.into_inner().expect("no gallery update panicked").write(true)?;
     let summary = args.out.join("summary.json");
     std::fs::write(&summary, serde_json::to_string_pretty(&outcomes)?).with_context(|| format!("{}: cannot write", summary.display()))?;
     print_table(&outcomes);
-    println!("wrote {}", summary.display());
+    println!("wrote {} and {}", summary.display(), args.out.join("index.html").display());
     let failed = outcomes.iter().filter(|o| o.status == "failed").count();
     if failed > 0 {
         bail!("{failed} of {} items failed (see {})", outcomes.len(), summary.display());

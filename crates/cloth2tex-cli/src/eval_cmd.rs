@@ -16,6 +16,7 @@ use image::{imageops, GrayImage, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
+use cloth2tex::html;
 use cloth2tex::staging::staged;
 
 /// Arguments of `cloth2tex eval`.
@@ -216,7 +217,9 @@ pub fn run(args: EvalArgs) -> Result<()> {
         }
         let doc = serde_json::json!({"data": args.data, "rows": rows, "real": real, "samples": per_sample});
         std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&doc)?)?;
-        std::fs::write(dir.join("report.md"), markdown(&rows, real.as_ref(), list.len()))?;
+        let md = markdown(&rows, real.as_ref(), list.len());
+        std::fs::write(dir.join("report.md"), &md)?;
+        std::fs::write(dir.join("report.html"), report_page(&md, grids.keys()))?;
         Ok(())
     })?;
     print!("{}", markdown(&rows, real.as_ref(), list.len()));
@@ -253,6 +256,15 @@ fn markdown(rows: &[Row], real: Option<&serde_json::Value>, n: usize) -> String 
         }
     }
     s
+}
+
+/// `report.html`: the report's tables, then the grid of each category.
+fn report_page<'a>(md: &str, categories: impl Iterator<Item = &'a String>) -> String {
+    let mut page = html::open("cloth2tex evaluation", "") + &html::from_markdown(md) + "<h2>Grids</h2>\n";
+    for cat in categories {
+        page += &html::figure(&format!("grid_{cat}.png"), cat, None);
+    }
+    page + html::CLOSE
 }
 
 /// The mean of a two-element JSON array of numbers.

@@ -13,6 +13,7 @@ use cloth2tex_synthetic::{pattern_texture, Scene};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::inpaint_args::InpaintArgs;
+use crate::page_args::PageArgs;
 
 /// Arguments of `cloth2tex fit`.
 #[derive(Args)]
@@ -80,6 +81,9 @@ pub struct FitArgs {
     /// Phase II: inpainting.
     #[command(flatten)]
     inpaint: InpaintArgs,
+    /// The HTML page.
+    #[command(flatten)]
+    page: PageArgs,
     /// No progress bars.
     #[arg(long)]
     quiet: bool,
@@ -122,7 +126,8 @@ pub fn run(args: FitArgs) -> Result<()> {
                 (template, [front, back])
             }
         };
-        let garment = fit_with_progress(&template, &photos, &options, show)?;
+        let mut garment = fit_with_progress(&template, &photos, &options, show)?;
+        garment.page = args.page.page();
         garment.write_into(dir)?;
         Ok((template.name.clone(), garment))
     })?;

@@ -9,6 +9,7 @@ mod inpaint_args;
 mod item_lock;
 mod lettering;
 mod optimizer_arg;
+mod page_args;
 mod pictures;
 mod ranges;
 mod render_cmd;

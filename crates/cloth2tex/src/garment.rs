@@ -8,8 +8,12 @@ use cloth2tex_inpaint::{inpaint, Method};
 use cloth2tex_mesh::{io, Panel, Template};
 use image::{GrayImage, RgbaImage};
 
+use crate::page::Page;
 use crate::staging::{save_png, staged};
 use crate::{Error, Options, Photo};
+
+/// Height of the overlay's thumbnail (pixels).
+const THUMB_HEIGHT: u32 = 160;
 
 /// What Phase II did to the texture.
 #[derive(Clone, Debug)]
@@ -22,6 +26,8 @@ pub struct Inpainting {
 
 /// A textured 3D garment fitted to a photo pair.
 pub struct Garment {
+    /// The template's name (category or file).
+    pub name: String,
     /// The fit: mesh, texture (completed by Phase II), cameras, renders,
     /// landmarks and report.
     pub fit: Fit,
@@ -31,6 +37,8 @@ pub struct Garment {
     pub coarse: RgbaImage,
     /// What Phase II did, where it ran.
     pub inpainting: Option<Inpainting>,
+    /// What `report.html` shows beyond the garment (command line, 3D viewer).
+    pub page: Page,
 }
 
 impl Garment {
@@ -57,19 +65,19 @@ impl Garment {
         let [front, back] = fitter.best_masks(template, &front, &back).map(|v| v.into_owned());
         let mut fit = fitter.fit(template, &front, &back, events)?;
         fit.report.warnings.splice(0..0, read_warnings);
-        Ok(Self::complete(fit, [front, back], Some(&method)))
+        Ok(Self::complete(&template.name, fit, [front, back], Some(&method)))
     }
 
-    /// A garment of a finished Phase I `fit` of `views`, its texture
-    /// completed by `method` (none: left as Phase I made it).
-    pub fn complete(mut fit: Fit, views: [View; 2], method: Option<&Method>) -> Self {
+    /// The garment `name` of a finished Phase I `fit` of `views`, its
+    /// texture completed by `method` (none: left as Phase I made it).
+    pub fn complete(name: &str, mut fit: Fit, views: [View; 2], method: Option<&Method>) -> Self {
         let coarse = fit.texture.clone();
         let inpainting = method.map(|m| {
             let start = Instant::now();
             fit.texture = inpaint(&coarse, &fit.observed, &panels(&coarse), m);
             Inpainting { method: m.name(), seconds: start.elapsed().as_secs_f64() }
         });
-        Garment { fit, views, coarse, inpainting }
+        Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default() }
     }
 
     /// The fit's figures.
@@ -99,9 +107,12 @@ impl Garment {
 
     /// Writes every output into the existing folder `dir`, file by file:
     /// `garment.glb`, `garment.obj` (+ `.mtl`), `texture.png`,
-    /// `texture_coarse.png`, `observed_mask.png`, `front_render.png`,
-    /// `back_render.png`, `overlay.png`, `front_mask.png`, `back_mask.png`,
-    /// `front_landmarks.json`, `back_landmarks.json` and `report.json`.
+    /// `texture_coarse.png`, `observed_mask.png`, `provenance.png`,
+    /// `front_photo.jpg`, `back_photo.jpg`, `front_render.png`,
+    /// `back_render.png`, `overlay.png` (+ `overlay_thumb.jpg`),
+    /// `turntable.gif`, `front_mask.png`, `back_mask.png`,
+    /// `front_landmarks.json`, `back_landmarks.json`, `report.json` and
+    /// `report.html`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
         let fit = &self.fit;
         let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
@@ -112,12 +123,18 @@ impl Garment {
         save(&|p| fit.observed.save(p), "observed_mask.png")?;
         save(&|p| fit.renders[0].save(p), "front_render.png")?;
         save(&|p| fit.renders[1].save(p), "back_render.png")?;
-        save(&|p| crate::overlay::overlay(fit, &self.views).save(p), "overlay.png")?;
+        let overlay = crate::overlay::overlay(fit, &self.views);
+        save(&|p| overlay.save(p), "overlay.png")?;
+        let thumb = image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
+        save(&|p| image::DynamicImage::ImageRgba8(thumb.clone()).to_rgb8().save(p), "overlay_thumb.jpg")?;
+        save(&|p| crate::provenance::map(&fit.observed, &panels(&self.coarse)).save(p), "provenance.png")?;
+        crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&fit.mesh, &fit.texture))?;
         self.write_obj(dir, "garment")?;
         self.write_glb(&dir.join("garment.glb"), &png)?;
         for (i, view) in self.views.iter().enumerate() {
             let side = Panel::BOTH[i].name();
             save(&|p| view.mask.save(p), &format!("{side}_mask.png"))?;
+            save(&|p| view.image.save(p), &format!("{side}_photo.jpg"))?;
             let name = view.source.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
             let path = dir.join(format!("{side}_landmarks.json"));
             write_labelme(&path, &fit.landmarks[i], &name, view.image.width(), view.image.height()).map_err(|e| Error::write(&path, e))?;
@@ -125,6 +142,11 @@ impl Garment {
         if self.inpainting.is_some() {
             save(&|p| self.coarse.save(p), "texture_coarse.png")?;
         }
+        let glb = dir.join("garment.glb");
+        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
+        let path = dir.join("report.html");
+        std::fs::write(&path, crate::page::garment_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
+        // The report last: a folder with a report.json is a finished one.
         let path = dir.join("report.json");
         let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
         std::fs::write(&path, text).map_err(|e| Error::write(&path, e))

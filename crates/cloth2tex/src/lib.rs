@@ -22,16 +22,23 @@
 //! (Phase I) and `cloth2tex-inpaint` (Phase II).
 
 mod error;
+mod gallery;
 mod garment;
+pub mod html;
 mod options;
 mod overlay;
+mod page;
 mod photo;
+mod provenance;
 pub mod staging;
+mod turntable;
 
 pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, View};
 pub use cloth2tex_mesh::{BuildOptions, Template};
 pub use error::Error;
+pub use gallery::Gallery;
 pub use garment::{Garment, Inpainting};
+pub use page::Page;
 pub use options::{Inpaint, Options};
 pub use photo::Photo;
 

@@ -103,13 +103,10 @@ pub fn rendered_pair(dir: &Path, template: &str, size: u32) -> PathBuf {
 
 /// Checks the glTF file at `path` with the Khronos glTF validator and
 /// asserts no errors and no warnings. The validator is the npm package
-/// `gltf-validator`, looked up under `$GLTF_VALIDATOR_NODE_PATH` (else
-/// `~/.cache/cloth2tex-node/node_modules`, where `.ci/run` installs it);
-/// says SKIPPED where Node or the package is missing.
+/// `gltf-validator`, looked up in [`node_modules`]; says SKIPPED where
+/// Node or the package is missing.
 pub fn assert_valid_gltf(path: &Path) {
-    let modules = std::env::var_os("GLTF_VALIDATOR_NODE_PATH")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/cloth2tex-node/node_modules")));
+    let modules = node_modules();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("gltf/validate.js");
     let mut cmd = Command::new("node");
     cmd.arg(&script).arg(path);
@@ -127,4 +124,48 @@ pub fn assert_valid_gltf(path: &Path) {
     assert!(out.status.success(), "validating {}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the validator's summary");
     assert_eq!((report["errors"].as_u64(), report["warnings"].as_u64()), (Some(0), Some(0)), "{}: {}", path.display(), report["messages"]);
+}
+
+/// The folder of Node packages the tests use (`gltf-validator`,
+/// `playwright-core`, `@google/model-viewer`): `$CLOTH2TEX_NODE_MODULES`,
+/// else `~/.cache/cloth2tex-node/node_modules`, where `.ci/run` installs them.
+pub fn node_modules() -> Option<PathBuf> {
+    std::env::var_os("CLOTH2TEX_NODE_MODULES")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/cloth2tex-node/node_modules")))
+}
+
+/// Opens `page` in headless Chromium (`tests/browser/check_page.js`) and
+/// returns its findings (`broken` images, console `errors`, whether the
+/// `viewer` loaded) and a screenshot of the first element matching
+/// `selector`; `None`, saying SKIPPED, where Node, `playwright-core` or
+/// Chromium is missing.
+pub fn check_page(page: &Path, selector: &str) -> Option<(serde_json::Value, image::RgbaImage)> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("browser/check_page.js");
+    let (shot, element) = (page.with_extension("page.png"), page.with_extension("element.png"));
+    let mut cmd = Command::new("node");
+    cmd.arg(&script).arg(page).arg(&shot).arg(selector).arg(&element);
+    if let Some(m) = node_modules() {
+        cmd.env("NODE_PATH", m);
+    }
+    let Ok(out) = cmd.output() else {
+        eprintln!("SKIPPED browser check of {}: Node not found", page.display());
+        return None;
+    };
+    if out.status.code() == Some(2) {
+        eprintln!("SKIPPED browser check of {}: {}", page.display(), String::from_utf8_lossy(&out.stderr).trim());
+        return None;
+    }
+    assert!(out.status.success(), "browser check of {}: {}", page.display(), String::from_utf8_lossy(&out.stderr));
+    let found: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the checker's JSON");
+    assert!(found["broken"].as_array().is_some_and(|b| b.is_empty()), "{}: broken images {}", page.display(), found["broken"]);
+    assert!(found["errors"].as_array().is_some_and(|e| e.is_empty()), "{}: console errors {}", page.display(), found["errors"]);
+    let img = image::open(&element).unwrap_or_else(|e| panic!("{}: no screenshot of `{selector}` ({e})", page.display())).to_rgba8();
+    Some((found, img))
+}
+
+/// Share of the pixels of `img` that are clearly coloured (not white, grey or black).
+pub fn coloured_share(img: &image::RgbaImage) -> f64 {
+    let coloured = img.pixels().filter(|p| p.0[..3].iter().max().unwrap() - p.0[..3].iter().min().unwrap() > 60).count();
+    coloured as f64 / (img.width() * img.height()).max(1) as f64
 }

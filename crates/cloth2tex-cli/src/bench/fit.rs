@@ -94,7 +94,7 @@ pub fn run(root: &Path, config: &FitConfig, auto: bool, out: Option<&Path>, mut 
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let seconds = start.elapsed().as_secs_f64();
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
-        let garment = cloth2tex::Garment::complete(fit, [front.into_owned(), back.into_owned()], None);
+        let garment = cloth2tex::Garment::complete(&spec.name, fit, [front.into_owned(), back.into_owned()], None);
         if let Some(o) = out {
             let d = o.join(&pair);
             std::fs::create_dir_all(&d)?;
