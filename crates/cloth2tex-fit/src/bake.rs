@@ -4,7 +4,7 @@
 //! keep that colour but do not count as observed.
 
 use cloth2tex_mesh::Mesh;
-use cloth2tex_raster::ops::kernels::{raster_hard, raster_hard_bary, Bilinear};
+use cloth2tex_raster::plain::{raster_hard, raster_hard_bary, Bilinear};
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Vec2, Vec3};
 use image::{GrayImage, Luma, Rgba, RgbaImage, RgbImage};

@@ -4,7 +4,7 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 use cloth2tex_mesh::Mesh;
-use cloth2tex_raster::ops::kernels::{interpolate_forward, raster_hard_bary};
+use cloth2tex_raster::plain::{interpolate_forward, raster_hard_bary};
 use cloth2tex_raster::{texture, Projection};
 use glam::Vec3;
 use image::{GrayImage, Rgba, RgbaImage};

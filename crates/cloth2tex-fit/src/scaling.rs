@@ -2,7 +2,7 @@
 //! undeformed template's silhouette match the garment mask best (IoU).
 
 use cloth2tex_mesh::{Mesh, Panel};
-use cloth2tex_raster::ops::kernels::raster_hard;
+use cloth2tex_raster::plain::raster_hard;
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::Vec3;
 use image::GrayImage;

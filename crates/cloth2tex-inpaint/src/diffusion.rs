@@ -110,30 +110,6 @@ fn solve(level: &mut Level) {
     level.relax();
 }
 
-/// Labels the 4-connected regions of `inside` (`u32::MAX` outside); returns the labels and their count.
-fn regions(inside: &[bool], w: usize, h: usize) -> (Vec<u32>, u32) {
-    let mut label = vec![u32::MAX; inside.len()];
-    let mut count = 0;
-    for start in 0..inside.len() {
-        if !inside[start] || label[start] != u32::MAX {
-            continue;
-        }
-        let mut stack = vec![start];
-        label[start] = count;
-        while let Some(i) = stack.pop() {
-            let (x, y) = (i % w, i / w);
-            for j in [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)].into_iter().flatten() {
-                if inside[j] && label[j] == u32::MAX {
-                    label[j] = count;
-                    stack.push(j);
-                }
-            }
-        }
-        count += 1;
-    }
-    (label, count)
-}
-
 /// Fills the texels of `panels` that `observed` lacks by UV-constrained
 /// diffusion; observed texels, texels outside the panels and panels with no
 /// observed texel are kept.
@@ -143,7 +119,7 @@ pub fn diffuse(texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) ->
     let inside: Vec<bool> = panels.as_raw().iter().map(|&v| v > 127).collect();
     let known: Vec<bool> = observed.as_raw().iter().zip(&inside).map(|(&o, &i)| o > 127 && i).collect();
     let colour: Vec<[f32; 3]> = texture.pixels().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32]).collect();
-    let (label, count) = regions(&inside, wu, hu);
+    let (label, count) = cloth2tex_segment::connected_regions(&inside, w, h);
     let mut filled: Vec<Option<[f32; 3]>> = vec![None; inside.len()];
     for region in 0..count {
         let mine: Vec<bool> = label.iter().map(|&l| l == region).collect();

@@ -2,14 +2,8 @@
 
 use std::path::PathBuf;
 
+use cloth2tex_test_support::tmp;
 use cloth2tex_mesh::{io, landmarks, template::panels_by_island, BuildOptions, Landmarks, Template};
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cloth2tex-mesh-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// `../shared/templates-foreign/tshirt_artist.obj`, if the shared folder is beside the repo.
 fn artist_obj() -> Option<PathBuf> {

@@ -6,7 +6,7 @@ use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
 
 use crate::camera::Projection;
-use crate::ops::kernels::{centre_span, Bilinear};
+use crate::ops::kernels::{raster_hard_bary, Bilinear, BACKGROUND};
 
 /// Surface colour of a render.
 #[derive(Clone, Copy, Debug)]
@@ -50,8 +50,6 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
     let ss = opts.supersample.max(1);
     let (cw, ch) = cam.size();
     let (w, h) = ((cw * ss) as usize, (ch * ss) as usize);
-    let mut depth = vec![f32::INFINITY; w * h];
-    let mut hit = vec![(u32::MAX, 0f32, 0f32); w * h];
     let projected: Vec<Vec3> = mesh
         .positions
         .iter()
@@ -60,37 +58,12 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
             Vec3::new(q.x * ss as f32, q.y * ss as f32, q.z)
         })
         .collect();
-    for (f, face) in mesh.faces.iter().enumerate() {
-        let [a, b, c] = face.map(|i| projected[i as usize]);
-        let area = (b - a).truncate().perp_dot((c - a).truncate());
-        if area.abs() < 1e-12 {
-            continue;
-        }
-        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
-        let ((x0, x1), (y0, y1)) = (centre_span(lo.x, hi.x, w), centre_span(lo.y, hi.y, h));
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                let q = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let w0 = (b.truncate() - q).perp_dot(c.truncate() - q) / area;
-                let w1 = (c.truncate() - q).perp_dot(a.truncate() - q) / area;
-                let w2 = 1.0 - w0 - w1;
-                if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                    continue;
-                }
-                let z = w0 * a.z + w1 * b.z + w2 * c.z;
-                let i = y as usize * w + x as usize;
-                if z < depth[i] {
-                    depth[i] = z;
-                    hit[i] = (f as u32, w0, w1);
-                }
-            }
-        }
-    }
+    let (face_ids, bary) = raster_hard_bary(&projected, &mesh.faces, h, w);
     let normals = opts.shaded.then(|| mesh.vertex_normals());
     let toward = cam.toward_camera();
-    let shade = |&(f, w0, w1): &(u32, f32, f32)| -> Vec3 {
-        let f = f as usize;
-        let bary = [w0, w1, 1.0 - w0 - w1];
+    let shade = |i: usize| -> Vec3 {
+        let f = face_ids[i] as usize;
+        let bary = [bary[3 * i], bary[3 * i + 1], bary[3 * i + 2]];
         let colour = match opts.material {
             Material::Colour(c) => Vec3::from(c),
             Material::Texture(tex) => {
@@ -112,9 +85,9 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
             let (mut sum, mut covered) = (Vec3::ZERO, 0u32);
             for sy in 0..ss as usize {
                 for sx in 0..ss as usize {
-                    let s = &hit[(py * ss as usize + sy) * w + px * ss as usize + sx];
-                    if s.0 != u32::MAX {
-                        sum += shade(s);
+                    let i = (py * ss as usize + sy) * w + px * ss as usize + sx;
+                    if face_ids[i] != BACKGROUND {
+                        sum += shade(i);
                         covered += 1;
                     }
                 }

@@ -3,7 +3,7 @@
 //! stated per check), plus coverage and backend-agreement checks.
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
-use cloth2tex_mesh::spec::SplitMix64;
+use cloth2tex_test_support::{random, values};
 use cloth2tex_raster::{interpolate, rasterize, soft_silhouette, texture, Raster};
 
 const H: usize = 16;
@@ -23,15 +23,6 @@ fn tensor<const D: usize>(v: &[f32], shape: [usize; D], d: &Device) -> Tensor<D>
 
 fn ints(v: &[i64], shape: [usize; 2], d: &Device) -> Tensor<2, Int> {
     Tensor::from_data(TensorData::new(v.to_vec(), shape), d)
-}
-
-fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap()
-}
-
-fn random(n: usize, seed: u64, lo: f32, hi: f32) -> Vec<f32> {
-    let mut r = SplitMix64(seed);
-    (0..n).map(|_| lo + (hi - lo) * r.next_f32()).collect()
 }
 
 /// Three triangles in pixel space: two overlap at different depths.

@@ -64,30 +64,40 @@ pub fn clear_border_bands(mask: &mut [bool], w: u32, h: u32, share: f32) {
     }
 }
 
-/// The largest 4-connected component of `mask`, or `None` if it is empty.
-pub fn largest_component(mask: &[bool], w: u32, h: u32) -> Option<Vec<bool>> {
+/// Labels the 4-connected regions of `mask` (`u32::MAX` outside it), in the
+/// order of their first pixel; returns the labels and their count.
+pub fn connected_regions(mask: &[bool], w: u32, h: u32) -> (Vec<u32>, u32) {
     let mut label = vec![u32::MAX; mask.len()];
-    let (mut best, mut best_size, mut next) = (None, 0usize, 0u32);
+    let mut count = 0;
     for start in 0..mask.len() {
         if !mask[start] || label[start] != u32::MAX {
             continue;
         }
-        let (mut size, mut queue) = (0usize, VecDeque::from([start]));
-        label[start] = next;
-        while let Some(i) = queue.pop_front() {
-            size += 1;
+        let mut stack = vec![start];
+        label[start] = count;
+        while let Some(i) = stack.pop() {
             for j in neighbours(i, w, h) {
                 if mask[j] && label[j] == u32::MAX {
-                    label[j] = next;
-                    queue.push_back(j);
+                    label[j] = count;
+                    stack.push(j);
                 }
             }
         }
-        if size > best_size {
-            (best, best_size) = (Some(next), size);
-        }
-        next += 1;
+        count += 1;
     }
+    (label, count)
+}
+
+/// The largest 4-connected component of `mask` (the first of equal ones),
+/// or `None` if it is empty.
+pub fn largest_component(mask: &[bool], w: u32, h: u32) -> Option<Vec<bool>> {
+    let (label, count) = connected_regions(mask, w, h);
+    let mut sizes = vec![0usize; count as usize];
+    label.iter().filter(|&&l| l != u32::MAX).for_each(|&l| sizes[l as usize] += 1);
+    let best = (0..count).fold(None, |best: Option<u32>, l| match best {
+        Some(b) if sizes[b as usize] >= sizes[l as usize] => Some(b),
+        _ => Some(l),
+    });
     best.map(|b| label.iter().map(|&l| l == b).collect())
 }
 

@@ -61,13 +61,7 @@ pub fn run(args: &[&str]) -> Output {
     Command::new(binary()).args(args).output().expect("run cloth2tex")
 }
 
-/// A fresh empty temporary folder.
-pub fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cloth2tex-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+pub use cloth2tex_test_support::tmp;
 
 /// The repository's `../shared` folder, if present.
 pub fn shared() -> Option<PathBuf> {

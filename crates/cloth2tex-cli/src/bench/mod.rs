@@ -125,6 +125,7 @@ pub struct CatalogArgs {
     json: bool,
 }
 
+/// The median of `v` (the upper one of an even count).
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]

@@ -3,29 +3,23 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use burn::tensor::{Device, Int, Tensor, TensorData};
+use burn::tensor::{Device, Tensor, TensorData};
 use cloth2tex_mesh::{BuildOptions, Mesh, Panel, Template};
-use cloth2tex_raster::{interpolate, rasterize, render, soft_silhouette, texture, Material, OrthoCamera, Projection, RenderOptions};
+use cloth2tex_raster::{faces_tensor, interpolate, rasterize, render, soft_silhouette, texture, Material, OrthoCamera, Projection, RenderOptions};
 
 /// Sharpness of the benchmarked soft silhouette, in pixels squared.
 pub const SIGMA: f32 = 1.0;
 
 fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
     f(); // warm-up
-    let mut times: Vec<f64> = (0..runs.max(1))
+    let times: Vec<f64> = (0..runs.max(1))
         .map(|_| {
             let t = Instant::now();
             f();
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
-
-fn int_tensor(faces: &[[u32; 3]], device: &Device) -> Tensor<2, Int> {
-    let flat: Vec<i64> = faces.iter().flatten().map(|&i| i as i64).collect();
-    Tensor::from_data(TensorData::new(flat, [faces.len(), 3]), device)
+    super::median(times)
 }
 
 fn positions(mesh: &Mesh, device: &Device) -> Tensor<2> {
@@ -47,7 +41,7 @@ pub fn run(runs: usize) -> Result<Figures> {
     let mesh = &t.mesh;
     let (lo, hi) = mesh.bounds();
     let device = Device::flex().autodiff();
-    let faces = int_tensor(&mesh.faces, &device);
+    let faces = faces_tensor(&mesh.faces, &device);
     let mut rows = Vec::new();
 
     for (key, size) in [("soft_silhouette_256_fwd_bwd_ms", 256), ("soft_silhouette_512_fwd_bwd_ms", 512)] {
@@ -68,7 +62,7 @@ pub fn run(runs: usize) -> Result<Figures> {
     let cam512 = OrthoCamera::framing(Panel::Front, lo, hi, 512, 512, 0.05);
     let uv_flat: Vec<f32> = mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
     let uvs = Tensor::<2>::from_data(TensorData::new(uv_flat, [mesh.uvs.len(), 2]), &device);
-    let uv_faces = int_tensor(&mesh.face_uvs, &device);
+    let uv_faces = faces_tensor(&mesh.face_uvs, &device);
     // The upstream gradient: d(sum(colour * g)) / d(colour) = g, a fixed
     // +-1 pattern on the covered pixels and 0 on the background (as under a
     // masked photometric loss), so the figure is the ops' own cost and not

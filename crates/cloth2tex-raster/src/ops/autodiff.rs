@@ -108,52 +108,52 @@ impl<B: HostTensors> Backward<B, 1> for SilhouetteBackward {
 }
 
 impl<B: RasterBackend + HostTensors, C: CheckpointStrategy> RasterBackend for Autodiff<B, C> {
-    fn raster(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
+    fn rasterize(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
         match BaryBackward.prepare::<C>([p.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let pos = p.primitive().clone();
-                let (ids, bary) = B::raster(pos.clone(), f.clone(), h, w);
+                let (ids, bary) = <B as RasterBackend>::rasterize(pos.clone(), f.clone(), h, w);
                 (ids.clone(), prep.finish((pos, f, ids), bary))
             }
             OpsKind::UnTracked(prep) => {
-                let (ids, bary) = B::raster(p.into_primitive(), f, h, w);
+                let (ids, bary) = <B as RasterBackend>::rasterize(p.into_primitive(), f, h, w);
                 (ids, prep.finish(bary))
             }
         }
     }
 
-    fn raster_interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
+    fn interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
         match InterpolateBackward.prepare::<C>([a.node(), b.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let (attr, bary) = (a.primitive().clone(), b.primitive().clone());
-                let out = B::raster_interpolate(attr.clone(), bary.clone(), af.clone(), ids.clone());
+                let out = <B as RasterBackend>::interpolate(attr.clone(), bary.clone(), af.clone(), ids.clone());
                 prep.finish((attr, bary, af, ids), out)
             }
             OpsKind::UnTracked(prep) => {
-                prep.finish(B::raster_interpolate(a.into_primitive(), b.into_primitive(), af, ids))
+                prep.finish(<B as RasterBackend>::interpolate(a.into_primitive(), b.into_primitive(), af, ids))
             }
         }
     }
 
-    fn raster_texture(t: FloatTensor<Self>, uv: FloatTensor<Self>) -> FloatTensor<Self> {
+    fn texture(t: FloatTensor<Self>, uv: FloatTensor<Self>) -> FloatTensor<Self> {
         match TextureBackward.prepare::<C>([t.node(), uv.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let (tex, uv) = (t.primitive().clone(), uv.primitive().clone());
-                let out = B::raster_texture(tex.clone(), uv.clone());
+                let out = <B as RasterBackend>::texture(tex.clone(), uv.clone());
                 prep.finish((tex, uv), out)
             }
-            OpsKind::UnTracked(prep) => prep.finish(B::raster_texture(t.into_primitive(), uv.into_primitive())),
+            OpsKind::UnTracked(prep) => prep.finish(<B as RasterBackend>::texture(t.into_primitive(), uv.into_primitive())),
         }
     }
 
-    fn raster_soft_silhouette(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize, sigma: f32) -> FloatTensor<Self> {
+    fn soft_silhouette(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize, sigma: f32) -> FloatTensor<Self> {
         match SilhouetteBackward.prepare::<C>([p.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let pos = p.primitive().clone();
-                let out = B::raster_soft_silhouette(pos.clone(), f.clone(), h, w, sigma);
+                let out = <B as RasterBackend>::soft_silhouette(pos.clone(), f.clone(), h, w, sigma);
                 prep.finish((pos, f, h, w, sigma, out.clone()), out)
             }
-            OpsKind::UnTracked(prep) => prep.finish(B::raster_soft_silhouette(p.into_primitive(), f, h, w, sigma)),
+            OpsKind::UnTracked(prep) => prep.finish(<B as RasterBackend>::soft_silhouette(p.into_primitive(), f, h, w, sigma)),
         }
     }
 }

@@ -8,8 +8,8 @@
 
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
-use cloth2tex_raster::ops::kernels;
-use cloth2tex_raster::{OrthoCamera, Projection};
+use crate::ops::kernels;
+use crate::{OrthoCamera, Projection};
 use glam::{Vec2, Vec3};
 
 #[test]
@@ -23,7 +23,7 @@ fn scan_barycentrics_match_the_per_pixel_ones() {
         let (scan_face, scan_bary) = kernels::raster_hard_bary(&pix, &t.mesh.faces, size as usize, size as usize);
         assert_eq!(face, scan_face, "{panel:?}: face ids");
         assert!(face.iter().filter(|&&f| f >= 0).count() > (size * size / 5) as usize, "{panel:?}: the garment covers the image");
-        let bary = kernels::bary_forward(&pix, &t.mesh.faces, &face, size as usize);
+        let bary = kernels::raster::bary_forward(&pix, &t.mesh.faces, &face, size as usize);
         for (i, (a, b)) in scan_bary.iter().zip(&bary).enumerate() {
             assert!((a - b).abs() < 1e-5, "{panel:?}: barycentric {i}: {a} vs {b}");
         }

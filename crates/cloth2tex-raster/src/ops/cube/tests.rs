@@ -3,13 +3,13 @@
 //! on Mesa's lavapipe where there is no GPU (`apt-get install -y
 //! mesa-vulkan-drivers`); set `CLOTH2TEX_WGPU=gpu` to use a discrete GPU.
 //! Skipped, saying so, where no Vulkan driver is installed.
-#![cfg(feature = "wgpu")]
 
 use burn::tensor::{Device, DeviceKind, Int, Tensor, TensorData};
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
-use cloth2tex_raster::ops::kernels::soft_silhouette_exact;
-use cloth2tex_raster::{interpolate, rasterize, soft_silhouette, texture, OrthoCamera, Projection};
+use crate::ops::kernels::soft_silhouette_exact;
+use crate::{faces_tensor, interpolate, rasterize, soft_silhouette, texture, OrthoCamera, Projection};
+use cloth2tex_test_support::values;
 use glam::Vec3;
 
 const N: usize = 64;
@@ -35,10 +35,6 @@ fn gpu() -> Option<Device> {
     }
 }
 
-fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap()
-}
-
 fn ids(t: Tensor<2, Int>) -> Vec<i64> {
     t.into_data().convert::<i64>().try_to_vec::<i64>().unwrap()
 }
@@ -46,9 +42,9 @@ fn ids(t: Tensor<2, Int>) -> Vec<i64> {
 /// The T-shirt's projected vertices `[V, 3]`, faces, UVs and UV faces.
 struct Scene {
     pixels: Vec<f32>,
-    faces: Vec<i64>,
+    faces: Vec<[u32; 3]>,
     uvs: Vec<f32>,
-    uv_faces: Vec<i64>,
+    uv_faces: Vec<[u32; 3]>,
 }
 
 fn scene() -> Scene {
@@ -56,17 +52,16 @@ fn scene() -> Scene {
     let (lo, hi) = t.mesh.bounds();
     let cam = OrthoCamera::framing(Panel::Front, lo, hi, N as u32, N as u32, 0.05);
     let pixels = t.mesh.positions.iter().flat_map(|&p: &Vec3| cam.project(p).to_array()).collect();
-    let flat = |f: &[[u32; 3]]| f.iter().flatten().map(|&i| i as i64).collect();
-    Scene { pixels, faces: flat(&t.mesh.faces), uvs: t.mesh.uvs.iter().flat_map(|u| u.to_array()).collect(), uv_faces: flat(&t.mesh.face_uvs) }
+    let uvs = t.mesh.uvs.iter().flat_map(|u| u.to_array()).collect();
+    Scene { pixels, faces: t.mesh.faces.clone(), uvs, uv_faces: t.mesh.face_uvs.clone() }
 }
 
 /// Face ids, barycentrics, interpolated UVs and soft silhouette on `d`.
 fn run(s: &Scene, d: &Device) -> (Vec<i64>, Vec<f32>, Vec<f32>, Vec<f32>) {
-    let (v, f) = (s.pixels.len() / 3, s.faces.len() / 3);
-    let p = Tensor::<2>::from_data(TensorData::new(s.pixels.clone(), [v, 3]), d);
-    let faces = Tensor::<2, Int>::from_data(TensorData::new(s.faces.clone(), [f, 3]), d);
+    let p = Tensor::<2>::from_data(TensorData::new(s.pixels.clone(), [s.pixels.len() / 3, 3]), d);
+    let faces = faces_tensor(&s.faces, d);
     let uvs = Tensor::<2>::from_data(TensorData::new(s.uvs.clone(), [s.uvs.len() / 2, 2]), d);
-    let uv_faces = Tensor::<2, Int>::from_data(TensorData::new(s.uv_faces.clone(), [f, 3]), d);
+    let uv_faces = faces_tensor(&s.uv_faces, d);
     let r = rasterize(p.clone(), faces.clone(), N, N);
     let uv = interpolate(uvs, uv_faces, &r);
     let sil = soft_silhouette(p, faces, N, N, 1.0);
@@ -88,8 +83,7 @@ fn wgpu_ops_agree_with_the_cpu() {
     }
     // The wgpu silhouette is the exact one (no saturated-interior shortcut).
     let pix: Vec<Vec3> = s.pixels.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
-    let faces: Vec<[u32; 3]> = s.faces.chunks_exact(3).map(|c| [c[0] as u32, c[1] as u32, c[2] as u32]).collect();
-    let exact = soft_silhouette_exact(&pix, &faces, N, N, 1.0);
+    let exact = soft_silhouette_exact(&pix, &s.faces, N, N, 1.0);
     let worst = exact.iter().zip(&wgpu.3).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
     assert!(worst < 1e-4, "soft silhouette differs by {worst}");
     assert!(wgpu.3.iter().sum::<f32>() > 100.0, "the garment covers part of the image");

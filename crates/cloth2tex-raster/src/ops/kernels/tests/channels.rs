@@ -5,13 +5,9 @@
 //! backward); the per-pixel UV and barycentric gradients are the sums of the
 //! single-channel ones.
 
-use cloth2tex_mesh::spec::SplitMix64;
-use cloth2tex_raster::ops::kernels;
+use cloth2tex_test_support::random;
 
-fn random(n: usize, seed: u64, lo: f32, hi: f32) -> Vec<f32> {
-    let mut r = SplitMix64(seed);
-    (0..n).map(|_| lo + (hi - lo) * r.next_f32()).collect()
-}
+use crate::ops::kernels;
 
 /// Channel `ch` of interleaved `values` with `c` channels.
 fn channel(values: &[f32], c: usize, ch: usize) -> Vec<f32> {

@@ -1,6 +1,6 @@
 //! The tabulated sigmoid of the soft silhouette against the formula in f64.
 
-use cloth2tex_raster::ops::kernels::{SigmoidTable, MIN_OPEN};
+use crate::ops::kernels::soft_silhouette::{SigmoidTable, MIN_OPEN};
 
 #[test]
 fn table_matches_the_formula_over_the_range_in_use() {

@@ -28,6 +28,17 @@ fn output(like: &CubeTensor, shape: Vec<usize>, dtype: DType, threads: usize) ->
     (out, calculate_cube_count_elemwise(&like.client, threads, dim), dim)
 }
 
+/// Launches `$kernel` with one thread per element of `$threads`, writing a
+/// new `$shape` output of `$dtype` on `$like`'s device: its arguments are the
+/// `$input` tensors, the output, then the `$scalar`s. Evaluates to the output.
+macro_rules! launch {
+    ($kernel:ident, $like:expr, $shape:expr, $dtype:expr, $threads:expr; [$($input:expr),*] [$($scalar:expr),*]) => {{
+        let (out, count, dim) = output(&$like, $shape, $dtype, $threads);
+        $kernel::launch(&out.client, count, dim, $($input.into_tensor_arg(),)* out.clone().into_tensor_arg(), $($scalar),*);
+        out
+    }};
+}
+
 /// The storage types of a float and an int tensor, for `#[define(F, I)]`.
 fn dtypes(float: &CubeTensor, int: &CubeTensor) -> [ElemType; 2] {
     [dtype_to_storage_type(float.dtype), dtype_to_storage_type(int.dtype)]
@@ -297,109 +308,49 @@ impl HostTensors for CubeBackend {}
 /// The visible face per pixel (the forward hard raster).
 fn raster_faces(p: FloatTensor<CubeBackend>, f: IntTensor<CubeBackend>, h: usize, w: usize) -> IntTensor<CubeBackend> {
     let (p, f) = (into_contiguous(p), into_contiguous(f));
-    let (out, count, dim) = output(&f, vec![h, w], f.dtype, h * w);
-    let dtypes = dtypes(&p, &f);
-    raster_kernel::launch(
-        &out.client,
-        count,
-        dim,
-        p.into_tensor_arg(),
-        f.into_tensor_arg(),
-        out.clone().into_tensor_arg(),
-        w as u32,
-        BACKGROUND as i32,
-        dtypes,
-    );
-    out
+    let (dtypes, dtype) = (dtypes(&p, &f), f.dtype);
+    launch!(raster_kernel, f, vec![h, w], dtype, h * w; [p, f] [w as u32, BACKGROUND as i32, dtypes])
 }
 
 /// The barycentrics of each pixel centre in its face.
 fn raster_bary(p: FloatTensor<CubeBackend>, f: IntTensor<CubeBackend>, ids: &IntTensor<CubeBackend>) -> FloatTensor<CubeBackend> {
     let (p, f, ids) = (into_contiguous(p), into_contiguous(f), into_contiguous(ids.clone()));
     let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
-    let (out, count, dim) = output(&p, vec![h, w, 3], p.dtype, h * w);
-    let dtypes = dtypes(&p, &f);
-    bary_kernel::launch(
-        &out.client,
-        count,
-        dim,
-        p.into_tensor_arg(),
-        f.into_tensor_arg(),
-        ids.into_tensor_arg(),
-        out.clone().into_tensor_arg(),
-        w as u32,
-        dtypes,
-    );
-    out
+    let (dtypes, dtype) = (dtypes(&p, &f), p.dtype);
+    launch!(bary_kernel, p, vec![h, w, 3], dtype, h * w; [p, f, ids] [w as u32, dtypes])
 }
 
 impl RasterBackend for CubeBackend {
-    fn raster(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
+    fn rasterize(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize) -> (IntTensor<Self>, FloatTensor<Self>) {
         let ids = raster_faces(p.clone(), f.clone(), h, w);
         let bary = raster_bary(p, f, &ids);
         (ids, bary)
     }
 
-    fn raster_interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
+    fn interpolate(a: FloatTensor<Self>, b: FloatTensor<Self>, af: IntTensor<Self>, ids: IntTensor<Self>) -> FloatTensor<Self> {
         let (a, b, af, ids) = (into_contiguous(a), into_contiguous(b), into_contiguous(af), into_contiguous(ids));
         let [h, w] = [ids.meta.shape()[0], ids.meta.shape()[1]];
         let c = a.meta.shape()[1];
-        let (out, count, dim) = output(&a, vec![h, w, c], a.dtype, h * w);
-        let dtypes = dtypes(&a, &af);
-        interpolate_kernel::launch(
-            &out.client,
-            count,
-            dim,
-            a.into_tensor_arg(),
-            b.into_tensor_arg(),
-            af.into_tensor_arg(),
-            ids.into_tensor_arg(),
-            out.clone().into_tensor_arg(),
-            c as u32,
-            dtypes,
-        );
-        out
+        let (dtypes, dtype) = (dtypes(&a, &af), a.dtype);
+        launch!(interpolate_kernel, a, vec![h, w, c], dtype, h * w; [a, b, af, ids] [c as u32, dtypes])
     }
 
-    fn raster_texture(t: FloatTensor<Self>, uv: FloatTensor<Self>) -> FloatTensor<Self> {
+    fn texture(t: FloatTensor<Self>, uv: FloatTensor<Self>) -> FloatTensor<Self> {
         let (t, uv) = (into_contiguous(t), into_contiguous(uv));
         let ts = t.meta.shape().to_vec();
         let mut shape = uv.meta.shape().to_vec();
         *shape.last_mut().expect("uv has a last axis") = ts[2];
         let n: usize = shape.iter().product::<usize>() / ts[2];
-        let (out, count, dim) = output(&t, shape, t.dtype, n);
-        let dtype = dtype_to_storage_type(t.dtype);
-        texture_kernel::launch(
-            &out.client,
-            count,
-            dim,
-            t.into_tensor_arg(),
-            uv.into_tensor_arg(),
-            out.clone().into_tensor_arg(),
-            ts[1] as u32,
-            ts[0] as u32,
-            ts[2] as u32,
-            dtype,
-        );
-        out
+        let (storage, dtype) = (dtype_to_storage_type(t.dtype), t.dtype);
+        launch!(texture_kernel, t, shape, dtype, n; [t, uv] [ts[1] as u32, ts[0] as u32, ts[2] as u32, storage])
     }
 
-    fn raster_soft_silhouette(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize, sigma: f32) -> FloatTensor<Self> {
+    fn soft_silhouette(p: FloatTensor<Self>, f: IntTensor<Self>, h: usize, w: usize, sigma: f32) -> FloatTensor<Self> {
         let (p, f) = (into_contiguous(p), into_contiguous(f));
-        let (out, count, dim) = output(&p, vec![h, w], p.dtype, h * w);
-        let dtypes = dtypes(&p, &f);
-        soft_kernel::launch(
-            &out.client,
-            count,
-            dim,
-            p.into_tensor_arg(),
-            f.into_tensor_arg(),
-            out.clone().into_tensor_arg(),
-            w as u32,
-            sigma,
-            soft_cutoff(sigma),
-            dtypes,
-        );
-        out
+        let (dtypes, dtype) = (dtypes(&p, &f), p.dtype);
+        launch!(soft_kernel, p, vec![h, w], dtype, h * w; [p, f] [w as u32, sigma, soft_cutoff(sigma), dtypes])
     }
 }
+
+#[cfg(test)]
+mod tests;

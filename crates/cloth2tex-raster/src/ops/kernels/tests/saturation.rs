@@ -9,8 +9,8 @@
 //! as the interior is (within half a percent where the interior is better).
 
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
-use cloth2tex_raster::ops::kernels::{saturated_interior, saturation_radius, soft_cutoff, soft_silhouette_exact, soft_silhouette_forward};
-use cloth2tex_raster::{OrthoCamera, Projection};
+use crate::ops::kernels::soft_silhouette::{saturated_interior, saturation_radius, soft_cutoff, soft_silhouette_exact, soft_silhouette_forward};
+use crate::{OrthoCamera, Projection};
 
 /// Mean `1 - exact` over the pixels `pick` selects, and their count.
 fn shortcut_error(exact: &[f32], pick: impl Fn(usize) -> bool) -> (f64, usize) {
