@@ -11,10 +11,10 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use cloth2tex_fit::write_labelme;
-use cloth2tex_fit::{run_queue, take_shard};
 use cloth2tex_fit::{FitConfig, Fitter, View};
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, Panel};
+use cloth2tex_queue::{run_queue, take_shard};
 use cloth2tex_synthetic::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -43,7 +43,7 @@ pub struct GenDataArgs {
     #[arg(long, value_enum, default_value_t = Renderer::Blender)]
     renderer: Renderer,
     /// This machine's part, `I/N` with 1 <= I <= N (samples I, I+N, ...).
-    #[arg(long, value_parser = cloth2tex_fit::parse_shard)]
+    #[arg(long, value_parser = cloth2tex_queue::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Samples made at once (1-256).
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]

@@ -8,7 +8,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex::staging::unwinding;
 use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo};
-use cloth2tex_fit::{run_queue, take_shard};
+use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
@@ -33,7 +33,7 @@ pub struct BatchArgs {
     #[arg(long, default_value_t = 1, value_parser = crate::ranges::count(1, 256))]
     jobs: usize,
     /// This machine's part of the manifest, `I/N` with I in 1..=N (items I, I+N, ...).
-    #[arg(long, value_parser = cloth2tex_fit::parse_shard)]
+    #[arg(long, value_parser = cloth2tex_queue::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Phase II: inpainting.
     #[command(flatten)]

@@ -4,8 +4,8 @@
 //! keep that colour but do not count as observed.
 
 use cloth2tex_mesh::Mesh;
-use cloth2tex_raster::ops::kernels::{raster_hard, raster_hard_bary, Bilinear};
-use cloth2tex_raster::{OrthoCamera, Projection};
+use cloth2tex_raster::ops::kernels::{raster_hard, Bilinear};
+use cloth2tex_raster::{OrthoCamera, Projection, UvRaster};
 use glam::{Vec2, Vec3};
 use image::{GrayImage, Luma, Rgba, RgbaImage, RgbImage};
 use rayon::prelude::*;
@@ -20,35 +20,10 @@ pub struct Photo<'a> {
     pub mask: &'a GrayImage,
 }
 
-/// Which texels the UV panels use, and where on the surface each one lies.
-pub struct UvRaster {
-    /// Texture size.
-    pub size: u32,
-    /// Face per texel (-1 outside the panels).
-    pub face: Vec<i64>,
-    /// Barycentrics per texel.
-    pub bary: Vec<f32>,
-}
-
-impl UvRaster {
-    /// Rasterises the mesh's UV layout at `size` x `size`.
-    pub fn new(mesh: &Mesh, size: u32) -> Self {
-        let s = size as f32;
-        let uvp: Vec<Vec3> = mesh.uvs.iter().map(|uv| Vec3::new(uv.x * s, (1.0 - uv.y) * s, 0.0)).collect();
-        let (face, bary) = raster_hard_bary(&uvp, &mesh.face_uvs, size as usize, size as usize);
-        UvRaster { size, face, bary }
-    }
-
-    /// The mask of texels the panels use.
-    pub fn used(&self) -> GrayImage {
-        GrayImage::from_fn(self.size, self.size, |x, y| Luma([if self.face[(y * self.size + x) as usize] >= 0 { 255 } else { 0 }]))
-    }
-
-    /// Interpolates a per-vertex quantity at texel `i`.
-    fn at(&self, mesh: &Mesh, values: &[Vec3], i: usize) -> Option<Vec3> {
-        let f = self.face[i];
-        (f >= 0).then(|| mesh.faces[f as usize].iter().enumerate().map(|(k, &v)| values[v as usize] * self.bary[3 * i + k]).sum())
-    }
+/// A per-vertex quantity interpolated at texel `i` of `uv` (none outside the panels).
+fn at(uv: &UvRaster, mesh: &Mesh, values: &[Vec3], i: usize) -> Option<Vec3> {
+    let f = uv.face[i];
+    (f >= 0).then(|| mesh.faces[f as usize].iter().enumerate().map(|(k, &v)| values[v as usize] * uv.bary[3 * i + k]).sum())
 }
 
 /// Depth tolerance (metres) for a texel to count as visible.
@@ -79,8 +54,8 @@ pub fn bake(mesh: &Mesh, photos: &[Photo], uv: &UvRaster) -> (RgbaImage, GrayIma
     let texels: Vec<Option<(f32, [f32; 3])>> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let p = uv.at(mesh, &mesh.positions, i)?;
-            let nrm = uv.at(mesh, &normals, i)?.normalize_or_zero();
+            let p = at(uv, mesh, &mesh.positions, i)?;
+            let nrm = at(uv, mesh, &normals, i)?.normalize_or_zero();
             let mut best: Option<(f32, [f32; 3])> = None;
             for (ph, (_, depth)) in photos.iter().zip(&buffers) {
                 let q = ph.camera.project(p);

@@ -7,8 +7,6 @@ use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::Vec2;
 use image::{GrayImage, Luma};
 
-use crate::scaling::mask_box;
-
 /// Maps between a photo's pixels and its working frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorkFrame {
@@ -93,4 +91,15 @@ impl WorkFrame {
             height,
         }
     }
+}
+
+/// Bounding box (x0, y0, x1, y1) of the mask's garment pixels.
+pub fn mask_box(mask: &GrayImage) -> (f32, f32, f32, f32) {
+    let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+    for (x, y, p) in mask.enumerate_pixels() {
+        if p[0] > 127 {
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        }
+    }
+    (x0 as f32, y0 as f32, x1 as f32 + 1.0, y1 as f32 + 1.0)
 }

@@ -15,8 +15,8 @@ use cloth2tex_mesh::{Mesh, Panel};
 use image::GrayImage;
 
 use crate::frame::WorkFrame;
+use crate::inputs::View;
 use crate::scaling::auto_scale;
-use crate::View;
 
 /// How much higher the scaled-template IoU of the mask without the shadow
 /// removal must be than that of the mask with it to replace it.
@@ -45,7 +45,7 @@ fn outline_share(kept: &GrayImage, fuller: &GrayImage) -> f32 {
 /// The IoU of `mesh` seen from `panel` with `mask` after automatic scaling
 /// in a working frame of `work_size` pixels.
 fn scaled_iou(mesh: &Mesh, panel: Panel, mask: &GrayImage, work_size: u32) -> f32 {
-    let frame = WorkFrame::around(mask, work_size, crate::FRAME_MARGIN);
+    let frame = WorkFrame::around(mask, work_size, crate::scaling::FRAME_MARGIN);
     auto_scale(mesh, panel, &frame.mask(mask), &[]).1
 }
 

@@ -70,7 +70,7 @@ impl MaskFigures {
         let (w, h) = mask.dimensions();
         let on = |x: u32, y: u32| mask.get_pixel(x, y)[0] > 127;
         let area = mask.pixels().filter(|p| p[0] > 127).count();
-        let (x0, y0, x1, y1) = crate::scaling::mask_box(mask);
+        let (x0, y0, x1, y1) = crate::frame::mask_box(mask);
         let run = |n: usize, len: u32| n as f32 > BORDER_RUN * len as f32;
         let sides = [
             run((0..w).filter(|&x| on(x, 0)).count(), w),
@@ -141,7 +141,7 @@ pub fn edge_share(photo: &RgbImage, mask: &GrayImage) -> f32 {
     use cloth2tex_segment::morphology::{dilate, erode};
     let (w, h) = mask.dimensions();
     let on: Vec<bool> = mask.as_raw().iter().map(|&v| v > 127).collect();
-    let (x0, y0, x1, y1) = crate::scaling::mask_box(mask);
+    let (x0, y0, x1, y1) = crate::frame::mask_box(mask);
     let depth = ((EDGE_DEPTH * (x1 - x0).max(y1 - y0)).ceil() as usize).max(4);
     // The mean colour of the pixels where `ring` holds.
     let mean = |ring: &dyn Fn(usize) -> bool| {
@@ -169,7 +169,7 @@ pub fn edge_share(photo: &RgbImage, mask: &GrayImage) -> f32 {
 
 /// The review of a fit of both `views` (front, back), given the scaled
 /// template's IoU with each mask.
-pub fn review_views(views: [&crate::View; 2], scaling_iou: [f32; 2]) -> Review {
+pub fn review_views(views: [&crate::inputs::View; 2], scaling_iou: [f32; 2]) -> Review {
     review(&views.map(|v| MaskFigures::of(&v.image, &v.mask)), scaling_iou)
 }
 

@@ -1,43 +1,33 @@
 //! Automatic scaling: the camera (scale and placement) that makes the
-//! undeformed template's silhouette match the garment mask best (IoU).
+//! undeformed template's silhouette match the garment mask best (IoU), and
+//! the search over the template's height-to-width stretch and pose that
+//! runs it for both views.
 
-use cloth2tex_mesh::{Mesh, Panel};
+use cloth2tex_mesh::{Blendshape, Mesh, Panel, Template};
 use cloth2tex_raster::ops::kernels::raster_hard;
 use cloth2tex_raster::{OrthoCamera, Projection};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use image::GrayImage;
+use rayon::prelude::*;
+
+use crate::frame::{mask_box, WorkFrame};
+use crate::inputs::View;
+use crate::report::Event;
 
 /// Intersection over union of the mesh's hard silhouette and `mask`.
 pub fn silhouette_iou(mesh: &Mesh, cam: &OrthoCamera, mask: &GrayImage) -> f32 {
     let pix: Vec<Vec3> = mesh.positions.iter().map(|p| cam.project(*p)).collect();
     let (w, h) = (mask.width() as usize, mask.height() as usize);
     let (face, _) = raster_hard(&pix, &mesh.faces, h, w);
-    let (mut inter, mut union) = (0usize, 0usize);
-    for (f, m) in face.iter().zip(mask.as_raw()) {
-        let (a, b) = (*f >= 0, *m > 127);
-        inter += usize::from(a && b);
-        union += usize::from(a || b);
-    }
-    inter as f32 / union.max(1) as f32
-}
-
-/// Bounding box (x0, y0, x1, y1) of the mask's garment pixels.
-pub fn mask_box(mask: &GrayImage) -> (f32, f32, f32, f32) {
-    let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
-    for (x, y, p) in mask.enumerate_pixels() {
-        if p[0] > 127 {
-            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
-        }
-    }
-    (x0 as f32, y0 as f32, x1 as f32 + 1.0, y1 as f32 + 1.0)
+    cloth2tex_metrics::iou(face.iter().map(|f| *f >= 0), mask.as_raw().iter().map(|m| *m > 127))
 }
 
 /// A camera for `view` with scale `s` (pixels per metre) that puts the
 /// world point `anchor` at pixel `at`.
-fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: glam::Vec2, at: glam::Vec2) -> OrthoCamera {
+fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: Vec2, at: Vec2) -> OrthoCamera {
     let (w, h) = (mask.width() as f32, mask.height() as f32);
     let sx = if view == Panel::Front { 1.0 } else { -1.0 };
-    let centre = glam::Vec2::new(anchor.x - sx * (at.x - 0.5 * w) / s, anchor.y + (at.y - 0.5 * h) / s);
+    let centre = Vec2::new(anchor.x - sx * (at.x - 0.5 * w) / s, anchor.y + (at.y - 0.5 * h) / s);
     OrthoCamera { view, centre, scale: s, width: mask.width(), height: mask.height() }
 }
 
@@ -47,15 +37,15 @@ fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: glam::Vec2, at: glam::V
 /// penalises their mean distance (relative to the mask's size), which keeps
 /// garments whose outline is ambiguous (a hood, a cut-off hem) in place.
 /// Returns the camera and its IoU.
-pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32, glam::Vec2)]) -> (OrthoCamera, f32) {
+pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32, Vec2)]) -> (OrthoCamera, f32) {
     let (lo, hi) = mesh.bounds();
     let (x0, y0, x1, y1) = mask_box(mask);
     let anchor = ((lo + hi) * 0.5).truncate();
     let size = (hi - lo).truncate();
     let s0 = ((x1 - x0) / size.x).min((y1 - y0) / size.y);
-    let mut best = (s0, glam::Vec2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1)));
+    let mut best = (s0, Vec2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1)));
     let diag = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
-    let score = |s: f32, at: glam::Vec2| {
+    let score = |s: f32, at: Vec2| {
         let cam = camera(view, mask, s, anchor, at);
         let miss = if landmarks.is_empty() {
             0.0
@@ -81,10 +71,10 @@ pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32,
             let candidates = [
                 (s * (1.0 + step.0), at),
                 (s * (1.0 - step.0), at),
-                (s, at + glam::Vec2::new(step.1, 0.0)),
-                (s, at - glam::Vec2::new(step.1, 0.0)),
-                (s, at + glam::Vec2::new(0.0, step.1)),
-                (s, at - glam::Vec2::new(0.0, step.1)),
+                (s, at + Vec2::new(step.1, 0.0)),
+                (s, at - Vec2::new(step.1, 0.0)),
+                (s, at + Vec2::new(0.0, step.1)),
+                (s, at - Vec2::new(0.0, step.1)),
             ];
             for (cs, cat) in candidates {
                 let iou = score(cs, cat);
@@ -100,3 +90,137 @@ pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32,
     (cam, iou)
 }
 
+/// Margin of the working frame around the garment (a fraction of its longer side).
+pub(crate) const FRAME_MARGIN: f32 = 0.06;
+
+/// The outcome of automatic scaling in given working frames.
+pub(crate) struct Scaled {
+    /// The template's height-to-width stretch.
+    pub(crate) aspect: f32,
+    /// The blendshape weights of its pose.
+    pub(crate) pose: Vec<(String, f32)>,
+    /// The posed and stretched template.
+    pub(crate) template: Template,
+    /// Per view, the working camera and its IoU.
+    pub(crate) cameras: Vec<(OrthoCamera, f32)>,
+    /// Per view, the working mask and the landmarks (vertex, working pixel).
+    pub(crate) prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)>,
+}
+
+/// Automatic scaling in the views' working frames (`work_size` pixels on
+/// the longer side). The silhouette term sees only the working frame: where
+/// the scaled template reaches beyond it (an artist's long T-shirt on a
+/// cropped one), the frame is widened to hold it and the scaling runs again
+/// in that frame.
+pub(crate) fn scale_in_frames(template: &Template, views: &[&View; 2], work_size: u32, events: &mut dyn FnMut(Event)) -> (Vec<WorkFrame>, Scaled) {
+    let frames: Vec<WorkFrame> = views.iter().map(|v| WorkFrame::around(&v.mask, work_size, FRAME_MARGIN)).collect();
+    let scaled = scale_template(template, views, &frames, events);
+    let wider: Vec<WorkFrame> =
+        frames.iter().zip(&scaled.cameras).map(|(f, (cam, _))| f.holding(&scaled.template.mesh, cam, FRAME_MARGIN)).collect();
+    if wider == frames {
+        return (frames, scaled);
+    }
+    let scaled = scale_template(template, views, &wider, events);
+    (wider, scaled)
+}
+
+/// How many candidates automatic scaling tries in one frame on the grid
+/// (the progress total: the search may go on past an end of the grid).
+pub(crate) fn planned_candidates(template: &Template) -> usize {
+    ASPECTS.len() + pose_shapes(template).count() * POSE_WEIGHTS.len()
+}
+
+/// A candidate of automatic scaling and its score (both views' IoU, less
+/// their landmark misses).
+struct Candidate {
+    score: f32,
+    aspect: f32,
+    pose: Vec<(String, f32)>,
+    template: Template,
+    cameras: Vec<(OrthoCamera, f32)>,
+}
+
+/// Automatic scaling of `template` to both views in their working `frames`:
+/// every stretch of [`ASPECTS`] (and on past an end of it while that end is
+/// the best), the best camera per view for each, the best stretch for both;
+/// then, at that stretch, each blendshape in turn at the weights of
+/// [`POSE_WEIGHTS`], kept at the best weight where it raises the score.
+fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
+    let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
+        .iter()
+        .zip(frames)
+        .zip(Panel::BOTH)
+        .map(|((view, frame), panel)| {
+            let ids = template.landmarks.view(panel);
+            let landmarks = view.landmarks.iter().filter_map(|(label, p)| ids.get(label).map(|&v| (v, frame.to_work(*p)))).collect();
+            (frame.mask(&view.mask), landmarks)
+        })
+        .collect();
+    let mut best: Option<Candidate> = None;
+    let mut tried = 0;
+    // Scores a candidate and keeps it if it is the best so far.
+    let mut try_candidate = |aspect: f32, pose: Vec<(String, f32)>, best: &mut Option<Candidate>| {
+        let candidate = stretch(posed(template, &pose), aspect);
+        let cameras: Vec<(OrthoCamera, f32)> = prepared
+            .par_iter()
+            .zip(Panel::BOTH)
+            .map(|((mask, lm), panel)| auto_scale(&candidate.mesh, panel, mask, lm))
+            .collect();
+        let score = cameras.iter().map(|c| c.1).sum::<f32>();
+        events(Event::Step(tried, 2.0 - score));
+        tried += 1;
+        if best.as_ref().is_none_or(|b| score > b.score) {
+            *best = Some(Candidate { score, aspect, pose, template: candidate, cameras });
+        }
+    };
+    ASPECTS.iter().for_each(|&a| try_candidate(a, Vec::new(), &mut best));
+    // Beyond the grid while the best stretch is the last one on that side.
+    for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
+        while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
+            edge *= factor;
+            try_candidate(edge, Vec::new(), &mut best);
+        }
+    }
+    let aspect = best.as_ref().expect("at least one aspect").aspect;
+    for shape in pose_shapes(template) {
+        let pose = best.as_ref().expect("a best candidate").pose.clone();
+        for &w in &POSE_WEIGHTS {
+            let trial: Vec<(String, f32)> = pose.iter().cloned().chain([(shape.name.clone(), w)]).collect();
+            try_candidate(aspect, trial, &mut best);
+        }
+    }
+    let Candidate { aspect, pose, template, cameras, .. } = best.expect("a best candidate");
+    Scaled { aspect, pose, template, cameras, prepared }
+}
+
+/// Blendshape weights tried by automatic scaling, one blendshape at a time.
+const POSE_WEIGHTS: [f32; 4] = [0.25, 0.5, 0.75, 1.0];
+
+/// The blendshapes the pose search tries: those that move the surface more
+/// within the image plane than in depth. The front and back silhouettes see
+/// the first, but a sleeve swung toward the camera only as foreshortening,
+/// which a shorter sleeve explains as well (and catalog garments lie flat).
+fn pose_shapes(template: &Template) -> impl Iterator<Item = &Blendshape> {
+    template.blendshapes.iter().filter(|shape| {
+        let (xy, z) = shape.offsets.iter().fold((0.0, 0.0), |(xy, z), o| (xy + o.truncate().length(), z + o.z.abs()));
+        xy >= z
+    })
+}
+
+/// The template posed by blendshape weights (graph nodes moved with their vertices).
+fn posed(template: &Template, pose: &[(String, f32)]) -> Template {
+    let mut t = template.clone();
+    t.mesh = template.posed(pose).expect("the template's own blendshapes");
+    t.graph.node_positions = t.graph.nodes.iter().map(|&v| t.mesh.positions[v as usize]).collect();
+    t
+}
+
+/// Height-to-width stretches of the template tried by automatic scaling.
+const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];
+
+/// The template with every height multiplied by `aspect` (graph included).
+fn stretch(mut t: Template, aspect: f32) -> Template {
+    t.mesh.positions.iter_mut().for_each(|p| p.y *= aspect);
+    t.graph.node_positions.iter_mut().for_each(|p| p.y *= aspect);
+    t
+}

@@ -8,9 +8,9 @@ use glam::{Vec2, Vec3};
 use image::GrayImage;
 
 use crate::adam::Adam;
+use crate::config::{Optimizer, Weights};
 use crate::deform::{index_tensor, matrix, Deformer};
 use crate::regions::regions;
-use crate::{Optimizer, Weights};
 
 /// What one view contributes to the loss.
 pub struct ViewTarget {
@@ -84,6 +84,12 @@ fn outside_frame(pix: Tensor<2>, w: u32, h: u32, device: &Device) -> Tensor<1> {
     let size = Tensor::<1>::from_floats([w as f32, h as f32], device).reshape([1, 2]);
     let beyond = xy.clone().neg().clamp_min(0.0) + (xy - size).clamp_min(0.0);
     beyond.powf_scalar(2.0).sum()
+}
+
+/// The faces as an index tensor `[F, 3]`.
+pub fn faces_tensor(faces: &[[u32; 3]], device: &Device) -> Tensor<2, Int> {
+    let flat: Vec<i64> = faces.iter().flatten().map(|&i| i as i64).collect();
+    Tensor::from_data(TensorData::new(flat, [faces.len(), 3]), device)
 }
 
 /// Runs `steps` Adam steps with the soft-silhouette sharpness annealed from

@@ -105,14 +105,3 @@ fn out_of_range_settings_are_refused() {
         assert!(e.contains(what) && e.contains("must lie in"), "{e}");
     }
 }
-
-#[test]
-fn a_repeated_landmark_label_is_warned_about() {
-    let d = tmp("labels");
-    let lm = d.join("lm.json");
-    std::fs::write(&lm, r#"{"shapes": [{"label": "lso", "points": [[1, 2]]}, {"label": "lso", "points": [[5, 6]]}]}"#).unwrap();
-    let mut said = Vec::new();
-    let got = cloth2tex_fit::read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
-    assert_eq!(got["lso"], glam::Vec2::new(5.0, 6.0));
-    assert!(said.iter().any(|m| m.contains("lm.json") && m.contains("`lso` appears more than once")), "{said:?}");
-}

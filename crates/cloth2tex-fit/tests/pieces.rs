@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use burn::tensor::{Device, Tensor, TensorData};
 use cloth2tex_fit::pieces::{rotations, Deformer};
 use cloth2tex_fit::pieces::WorkFrame;
-use cloth2tex_fit::{read_labelme, write_labelme, View};
+use cloth2tex_fit::{write_labelme, View};
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Quat, Vec2, Vec3};
@@ -128,16 +128,14 @@ fn inputs_are_checked_with_clear_messages() {
     let err = View::load(&text, None, None, &mut warn).unwrap_err().to_string();
     assert!(err.contains("text.png") && err.contains("not a readable image"), "{err}");
 
+    // A landmark file is read by the mesh crate; its errors are fit input errors naming the file.
+    let mask = dir.join("mask.png");
+    GrayImage::from_fn(48, 36, |x, y| Luma([if (10..38).contains(&x) && (6..30).contains(&y) { 255 } else { 0 }])).save(&mask).unwrap();
     let lm = dir.join("lm.json");
-    let pts = [("lso".to_string(), Vec2::new(3.0, 4.0)), ("rso".to_string(), Vec2::new(30.0, 4.0))].into_iter().collect();
-    write_labelme(&lm, &pts, "photo.png", 40, 30).unwrap();
-    assert_eq!(read_labelme(&lm, 40, 30, &mut |_| {}).unwrap(), pts);
-    let err = read_labelme(&lm, 20, 30, &mut |_| {}).unwrap_err().to_string();
-    assert!(err.contains("lm.json") && err.contains("outside"), "{err}");
-    std::fs::write(&lm, r#"{"shapes": [{"label": "elbowish", "points": [[1, 2]]}]}"#).unwrap();
-    let mut seen = Vec::new();
-    assert!(read_labelme(&lm, 40, 30, &mut |m| seen.push(m)).unwrap().is_empty());
-    assert!(seen[0].contains("unknown landmark label `elbowish`"));
+    let pts = [("lso".to_string(), Vec2::new(60.0, 4.0))].into_iter().collect();
+    write_labelme(&lm, &pts, "photo.png", 48, 36).unwrap();
+    let err = View::load(&photo, Some(&mask), Some(&lm), &mut warn).unwrap_err();
+    assert!(matches!(&err, cloth2tex_fit::FitError::Input(m) if m.contains("lm.json") && m.contains("outside")), "{err}");
 }
 
 #[test]

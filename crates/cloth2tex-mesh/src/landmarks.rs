@@ -8,6 +8,12 @@ use serde::{Deserialize, Serialize};
 use crate::mesh::Panel;
 use crate::Error;
 
+/// Labels of the landmark vocabulary (`docs/landmarks.md`).
+pub const VOCABULARY: &[&str] = &[
+    "ln", "rn", "mn", "lmn", "rmn", "lln", "rln", "lso", "rso", "lsi", "rsi", "leo", "lei", "reo", "rei", "lpo", "lpi", "rpo",
+    "rpi", "lm", "rm", "lh", "rh", "lw", "mw", "rw", "cc", "llo", "lli", "rli", "rlo", "ll", "ml", "rl",
+];
+
 /// Landmark label -> vertex index, per view.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -6,6 +6,7 @@ pub mod blendshapes;
 pub mod graph;
 pub mod inflate;
 pub mod io;
+pub mod labelme;
 pub mod landmarks;
 pub mod library;
 pub mod mesh;

@@ -1,8 +1,10 @@
-//! OBJ and GLB round trips, and bring-your-own templates.
+//! OBJ, GLB and labelme round trips, and bring-your-own templates.
 
 use std::path::PathBuf;
 
+use cloth2tex_mesh::labelme::{read_labelme, write_labelme};
 use cloth2tex_mesh::{io, landmarks, template::panels_by_island, BuildOptions, Landmarks, Template};
+use glam::Vec2;
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("cloth2tex-mesh-{}-{name}", std::process::id()));
@@ -133,4 +135,28 @@ fn broken_inputs_give_errors_that_name_the_file() {
     std::fs::write(&lm, "not json").unwrap();
     let err = Template::from_obj(&dir.join("skirt.obj"), &lm, &BuildOptions::default()).unwrap_err().to_string();
     assert!(err.contains("lm.json"), "{err}");
+}
+
+#[test]
+fn landmarks_round_trip_through_labelme_and_bad_ones_are_named() {
+    let lm = tmp("labelme").join("lm.json");
+    let pts = [("lso".to_string(), Vec2::new(3.0, 4.0)), ("rso".to_string(), Vec2::new(30.0, 4.0))].into_iter().collect();
+    write_labelme(&lm, &pts, "photo.png", 40, 30).unwrap();
+    assert_eq!(read_labelme(&lm, 40, 30, &mut |_| {}).unwrap(), pts);
+    let err = read_labelme(&lm, 20, 30, &mut |_| {}).unwrap_err().to_string();
+    assert!(err.contains("lm.json") && err.contains("outside"), "{err}");
+    std::fs::write(&lm, r#"{"shapes": [{"label": "elbowish", "points": [[1, 2]]}]}"#).unwrap();
+    let mut seen = Vec::new();
+    assert!(read_labelme(&lm, 40, 30, &mut |m| seen.push(m)).unwrap().is_empty());
+    assert!(seen[0].contains("unknown landmark label `elbowish`"));
+}
+
+#[test]
+fn a_repeated_landmark_label_is_warned_about() {
+    let lm = tmp("labels").join("lm.json");
+    std::fs::write(&lm, r#"{"shapes": [{"label": "lso", "points": [[1, 2]]}, {"label": "lso", "points": [[5, 6]]}]}"#).unwrap();
+    let mut said = Vec::new();
+    let got = read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
+    assert_eq!(got["lso"], Vec2::new(5.0, 6.0));
+    assert!(said.iter().any(|m| m.contains("lm.json") && m.contains("`lso` appears more than once")), "{said:?}");
 }

@@ -9,7 +9,9 @@ pub mod camera;
 pub mod draw;
 pub mod ops;
 pub mod render;
+pub mod uv;
 
 pub use api::{interpolate, rasterize, soft_silhouette, texture, Raster};
 pub use camera::{OrthoCamera, PerspectiveCamera, Projection};
 pub use render::{render, Material, RenderOptions};
+pub use uv::UvRaster;

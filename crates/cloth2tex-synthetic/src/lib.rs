@@ -2,22 +2,25 @@
 //! blendshape weights, fixed or drawn from a seed), framed by front and back
 //! orthographic cameras, written as the files a renderer needs (`garment.obj`,
 //! `uv_mask.png`, `cameras.json`, landmark JSONs) and rendered with the
-//! built-in renderer into `front.png` / `back.png`.
+//! built-in renderer into `front.png` / `back.png` ([`Scene::new`], then
+//! [`Scene::write_pair`]; what fails is a [`SyntheticError`]). Also
+//! marketplace-style composites of real photos ([`marketplace`]).
 
+mod error;
 pub mod marketplace;
 mod pattern;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use cloth2tex_fit::write_labelme;
+use cloth2tex_mesh::labelme::write_labelme;
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, BuildOptions, Mesh, Panel, Template};
-use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, UvRaster};
 use image::RgbaImage;
 use serde::Serialize;
 
+pub use error::SyntheticError;
 pub use pattern::pattern_texture;
 
 /// How a template was posed.
@@ -44,7 +47,7 @@ pub const SHAPE_DRAWS: u64 = 32;
 
 /// The first shape drawn from `seed` (draw k from `seed` mixed with k) whose
 /// template builds, which draw it was, and the template.
-fn draw_shape(spec: &cloth2tex_mesh::spec::TemplateSpec, seed: u64) -> Result<(BTreeMap<String, f32>, u64, Template)> {
+fn draw_shape(spec: &cloth2tex_mesh::spec::TemplateSpec, seed: u64) -> Result<(BTreeMap<String, f32>, u64, Template), SyntheticError> {
     let mut last = None;
     for draw in 0..SHAPE_DRAWS {
         let shape = spec.random_shape(seed.wrapping_add(draw.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
@@ -53,7 +56,7 @@ fn draw_shape(spec: &cloth2tex_mesh::spec::TemplateSpec, seed: u64) -> Result<(B
             Err(e) => last = Some(e),
         }
     }
-    Err(last.expect("at least one draw")).with_context(|| format!("{}: no valid shape in {SHAPE_DRAWS} draws from seed {seed}", spec.name))
+    Err(SyntheticError::NoShape { template: spec.name.clone(), seed, last: last.expect("at least one draw") })
 }
 
 /// What `cameras.json` holds.
@@ -81,7 +84,7 @@ impl Scene {
     /// Template `name` posed by blendshape `weights`; with `seed`, the
     /// missing weights are drawn in [0.1, 1.0] and the shape parameters
     /// within their ranges. Images are `size` x `size`.
-    pub fn new(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32) -> Result<Self> {
+    pub fn new(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32) -> Result<Self, SyntheticError> {
         let spec = library::spec(name)?;
         let (shape, shape_draw, template) = match seed {
             None => (spec.default_shape(), None, Template::build(&spec, &spec.default_shape(), &BuildOptions::default())?),
@@ -110,7 +113,7 @@ impl Scene {
     /// `garment.mtl` (textured by `texture.png`), `uv_mask.png` (texels the
     /// panels use, at `texture_size`), `cameras.json` and the projected
     /// landmarks `front_landmarks.json` / `back_landmarks.json` (labelme).
-    pub fn write_layout(&self, dir: &Path, texture_size: u32) -> Result<()> {
+    pub fn write_layout(&self, dir: &Path, texture_size: u32) -> Result<(), SyntheticError> {
         for (cam, panel) in self.cameras.iter().zip(Panel::BOTH) {
             let lm: BTreeMap<String, glam::Vec2> = self
                 .template
@@ -121,14 +124,16 @@ impl Scene {
                 .collect();
             let path = dir.join(format!("{}_landmarks.json", panel.name()));
             write_labelme(&path, &lm, &format!("{}.png", panel.name()), cam.width, cam.height)
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+                .map_err(|source| SyntheticError::Write { path: path.clone(), source })?;
         }
         cloth2tex_mesh::io::obj::write(&self.mesh, dir, "garment", Some("texture.png"))?;
-        let uv = cloth2tex_fit::texture::UvRaster::new(&self.mesh, texture_size).used();
+        let uv = UvRaster::new(&self.mesh, texture_size).used();
         let path = dir.join("uv_mask.png");
-        uv.save(&path).with_context(|| format!("{}: cannot write", path.display()))?;
+        uv.save(&path).map_err(|source| SyntheticError::Image { path: path.clone(), source })?;
         let info = Cameras { front: self.cameras[0], back: self.cameras[1], pose: &self.pose };
-        std::fs::write(dir.join("cameras.json"), serde_json::to_string_pretty(&info)?)?;
+        let path = dir.join("cameras.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&info).expect("plain data serialises"))
+            .map_err(|source| SyntheticError::Write { path: path.clone(), source })?;
         Ok(())
     }
 
@@ -141,12 +146,12 @@ impl Scene {
 
     /// Writes the whole pair into `dir`: the layout files, `texture.png`,
     /// and the built-in renders `front.png` / `back.png`.
-    pub fn write_pair(&self, dir: &Path, texture: &RgbaImage) -> Result<()> {
+    pub fn write_pair(&self, dir: &Path, texture: &RgbaImage) -> Result<(), SyntheticError> {
         self.write_layout(dir, texture.width())?;
-        texture.save(dir.join("texture.png")).with_context(|| format!("{}: cannot write texture.png", dir.display()))?;
+        texture.save(dir.join("texture.png")).map_err(|source| SyntheticError::Texture { dir: dir.to_path_buf(), source })?;
         for (img, panel) in self.render(texture).iter().zip(Panel::BOTH) {
             let path = dir.join(format!("{}.png", panel.name()));
-            img.save(&path).with_context(|| format!("{}: cannot write", path.display()))?;
+            img.save(&path).map_err(|source| SyntheticError::Image { path: path.clone(), source })?;
         }
         Ok(())
     }

@@ -1,6 +1,8 @@
-//! Sharing out a list of work items: across machines (shard `I/N` takes
-//! items I, I+N, I+2N, ..., 1-based, so N machines together cover the list
-//! once) and across threads on one machine.
+//! The job queue of `cloth2tex batch` and `cargo xtask gen-data`: sharing
+//! out a list of work items across machines ([`parse_shard`],
+//! [`take_shard`]: shard `I/N` takes items I, I+N, I+2N, ..., 1-based, so N
+//! machines together cover the list once) and across threads on one
+//! machine ([`run_queue`]).
 
 /// Parses `I/N` with 1 <= I <= N (for command-line parsers).
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
