@@ -8,9 +8,9 @@ use glam::{Vec2, Vec3};
 use image::GrayImage;
 
 use crate::adam::Adam;
+use crate::config::{Optimizer, Weights};
 use crate::deform::{index_tensor, matrix, Deformer};
 use crate::regions::regions;
-use crate::{Optimizer, Weights};
 
 /// What one view contributes to the loss.
 pub struct ViewTarget {

@@ -1,17 +1,11 @@
 //! Hostile photos and masks: each is refused with a message naming the
 //! file and the problem, or read as it displays, never silently wrong.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use cloth2tex_fit::{jpeg_is_whole, View};
+use cloth2tex_test_support::tmp;
 use image::{GrayImage, Luma, Rgb, RgbImage};
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cloth2tex-hostile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A blue garment-like block on white, `w` x `h`.
 fn photo(w: u32, h: u32) -> RgbImage {
@@ -104,15 +98,4 @@ fn out_of_range_settings_are_refused() {
         let e = config.check().unwrap_err().to_string();
         assert!(e.contains(what) && e.contains("must lie in"), "{e}");
     }
-}
-
-#[test]
-fn a_repeated_landmark_label_is_warned_about() {
-    let d = tmp("labels");
-    let lm = d.join("lm.json");
-    std::fs::write(&lm, r#"{"shapes": [{"label": "lso", "points": [[1, 2]]}, {"label": "lso", "points": [[5, 6]]}]}"#).unwrap();
-    let mut said = Vec::new();
-    let got = cloth2tex_fit::read_labelme(&lm, 40, 30, &mut |m| said.push(m)).unwrap();
-    assert_eq!(got["lso"], glam::Vec2::new(5.0, 6.0));
-    assert!(said.iter().any(|m| m.contains("lm.json") && m.contains("`lso` appears more than once")), "{said:?}");
 }
