@@ -39,6 +39,17 @@ fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
     t.into_data().try_into_vec_as::<f32>().expect("f32")
 }
 
+/// The sharpness (pixels squared) from which the silhouette term is
+/// computed at half the working resolution.
+const HALF_FROM_SIGMA: f32 = 4.0;
+
+/// `mask` at half its resolution (the mean of each 2 x 2 block), or `None`
+/// when a side is odd.
+fn half_mask(mask: &Tensor<2>) -> Option<Tensor<2>> {
+    let [h, w] = mask.dims();
+    (h % 2 == 0 && w % 2 == 0).then(|| mask.clone().reshape([h / 2, 2, w / 2, 2]).mean_dim(3).mean_dim(1).reshape([h / 2, w / 2]))
+}
+
 /// Soft IoU loss 1 - sum(A M) / sum(A + M - A M).
 fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
     let inter = (a.clone() * m.clone()).sum();
@@ -123,6 +134,7 @@ pub fn fit(
             Tensor::from_data(TensorData::new(m, [v.mask.height() as usize, v.mask.width() as usize]), device)
         })
         .collect();
+    let halves: Vec<Option<Tensor<2>>> = masks.iter().map(half_mask).collect();
     let landmark_data: Vec<Option<LandmarkTensors>> = views
         .iter()
         .map(|v| {
@@ -146,11 +158,21 @@ pub fn fit(
         let verts = deformer.deform(omega.clone(), trans.clone());
         let mut loss = (deformer.arap(omega, trans) / (extent * extent)) * w_arap
             + deformer.normal_consistency(verts.clone()) * w_norm;
-        for ((v, mask), lm) in views.iter().zip(&masks).zip(&landmark_data) {
+        for (((v, mask), half), lm) in views.iter().zip(&masks).zip(&halves).zip(&landmark_data) {
             let pix = v.camera.project_tensor(verts.clone());
             let (w, h) = v.camera.size();
-            let sil = soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma);
-            loss = loss + iou_loss(sil, mask.clone()) * weights.silhouette;
+            let iou = match half {
+                // A wide silhouette at half the resolution, with a quarter
+                // of the sigma (the same blur), has each face visit a
+                // quarter of the pixels: catalog IoU unchanged (docs/method.md).
+                Some(half) if sigma >= HALF_FROM_SIGMA => {
+                    let scale = Tensor::<1>::from_floats([0.5, 0.5, 1.0], device).reshape([1, 3]);
+                    let sil = soft_silhouette(pix.clone() * scale, faces.clone(), h as usize / 2, w as usize / 2, sigma / 4.0);
+                    iou_loss(sil, half.clone())
+                }
+                _ => iou_loss(soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma), mask.clone()),
+            };
+            loss = loss + iou * weights.silhouette;
             loss = loss + outside_frame(pix.clone(), w, h, device) * OUTSIDE_WEIGHT;
             if let Some((idx, tgt)) = lm {
                 let m = idx.dims()[0];
