@@ -135,6 +135,8 @@ pub fn fit(
         })
         .collect();
     let halves: Vec<Option<Tensor<2>>> = masks.iter().map(half_mask).collect();
+    // Projected pixels to half-resolution pixels (depth kept).
+    let to_half = Tensor::<1>::from_floats([0.5, 0.5, 1.0], device).reshape([1, 3]);
     let landmark_data: Vec<Option<LandmarkTensors>> = views
         .iter()
         .map(|v| {
@@ -166,8 +168,7 @@ pub fn fit(
                 // of the sigma (the same blur), has each face visit a
                 // quarter of the pixels: catalog IoU unchanged (docs/method.md).
                 Some(half) if sigma >= HALF_FROM_SIGMA => {
-                    let scale = Tensor::<1>::from_floats([0.5, 0.5, 1.0], device).reshape([1, 3]);
-                    let sil = soft_silhouette(pix.clone() * scale, faces.clone(), h as usize / 2, w as usize / 2, sigma / 4.0);
+                    let sil = soft_silhouette(pix.clone() * to_half.clone(), faces.clone(), h as usize / 2, w as usize / 2, sigma / 4.0);
                     iou_loss(sil, half.clone())
                 }
                 _ => iou_loss(soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma), mask.clone()),
