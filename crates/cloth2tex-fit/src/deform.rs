@@ -1,147 +1,184 @@
-//! Embedded deformation on tensors: per-node axis-angle rotations and
-//! translations move the template's vertices, with the ARAP and
-//! normal-consistency energies that keep the surface plausible.
+//! Embedded deformation: per-node axis-angle rotations and translations move
+//! the template's vertices, with the ARAP and normal-consistency energies
+//! that keep the surface plausible. Plain Rust with hand-written gradients
+//! (checked against finite differences in tests/pieces.rs): a step of
+//! silhouette matching costs about a millisecond here, where burn's autodiff
+//! graph of the same energies took more than half of each step.
 
-use burn::tensor::{Device, Int, Tensor, TensorData};
 use cloth2tex_mesh::{topology, Template};
+use glam::{Mat3, Vec3};
 
-/// Integer tensor from indices.
-pub fn index_tensor(v: Vec<i64>, device: &Device) -> Tensor<1, Int> {
-    let n = v.len();
-    Tensor::from_data(TensorData::new(v, [n]), device)
-}
+use crate::rotation::Rotation;
 
-/// Float tensor `[rows, cols]`.
-pub fn matrix(v: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Tensor<2> {
-    Tensor::from_data(TensorData::new(v, [rows, cols]), device)
-}
-
-/// The constant data of a template's deformation graph, as tensors.
+/// The constant data of a template's deformation graph.
 pub struct Deformer {
+    /// Bindings per vertex.
     k: usize,
-    vertices: usize,
-    /// Rest vertex positions repeated per binding, `[V k, 3]`.
-    rest: Tensor<2>,
-    /// Rest node positions, `[N, 3]`.
-    nodes: Tensor<2>,
-    /// Node of each binding, `[V k]`.
-    bind: Tensor<1, Int>,
-    /// Weight of each binding, `[V, k, 1]`.
-    weights: Tensor<3>,
-    /// ARAP node pairs (i, j).
-    pair_i: Tensor<1, Int>,
-    pair_j: Tensor<1, Int>,
-    /// Face corners, flat `[F]` each.
-    corners: [Tensor<1, Int>; 3],
+    /// Rest vertex positions.
+    rest: Vec<Vec3>,
+    /// Rest node positions.
+    nodes: Vec<Vec3>,
+    /// Node and weight of each binding, `k` per vertex.
+    bindings: Vec<(usize, f32)>,
+    /// ARAP node pairs (i, j), each neighbour list in turn.
+    pairs: Vec<(usize, usize)>,
+    /// The mesh's faces.
+    faces: Vec<[u32; 3]>,
     /// Faces sharing an edge.
-    face_a: Tensor<1, Int>,
-    face_b: Tensor<1, Int>,
+    face_pairs: Vec<(usize, usize)>,
     /// Number of graph nodes.
     pub node_count: usize,
     /// Each node's graph neighbours.
     pub neighbours: Vec<Vec<u32>>,
 }
 
-fn column<const D: usize>(t: Tensor<D>, k: usize) -> Tensor<D> {
-    let mut ranges: [std::ops::Range<usize>; D] = std::array::from_fn(|d| 0..t.dims()[d]);
-    ranges[D - 1] = k..k + 1;
-    t.slice(ranges)
+/// A pose of the graph: each node's rotation and translation.
+pub struct Pose {
+    /// Per node, the rotation (with its derivatives).
+    pub rotations: Vec<Rotation>,
+    /// Per node, the translation.
+    pub translations: Vec<Vec3>,
 }
 
-/// Cross product of `[n, 3]` rows.
-pub fn cross(a: Tensor<2>, b: Tensor<2>) -> Tensor<2> {
-    let (ax, ay, az) = (column(a.clone(), 0), column(a.clone(), 1), column(a, 2));
-    let (bx, by, bz) = (column(b.clone(), 0), column(b.clone(), 1), column(b, 2));
-    Tensor::cat(
-        vec![ay.clone() * bz.clone() - az.clone() * by.clone(), az * bx.clone() - ax.clone() * bz, ax * by - ay * bx],
-        1,
-    )
+impl Pose {
+    /// The pose of flat parameters: node `i`'s axis-angle rotation at
+    /// `3i..3i+3` and its translation at `3(n+i)..3(n+i)+3`.
+    pub fn new(params: &[f32]) -> Self {
+        let n = params.len() / 6;
+        let at = |i: usize| Vec3::from_slice(&params[3 * i..3 * i + 3]);
+        Pose { rotations: (0..n).map(|i| Rotation::new(at(i))).collect(), translations: (n..2 * n).map(at).collect() }
+    }
 }
 
-/// Rotation matrices `[N, 3, 3]` from axis-angle vectors `[N, 3]` (Rodrigues).
-pub fn rotations(omega: Tensor<2>) -> Tensor<3> {
-    let n = omega.dims()[0];
-    let device = omega.device();
-    let theta = (omega.clone().powf_scalar(2.0).sum_dim(1) + 1e-12).sqrt(); // [N, 1]
-    let k = omega / theta.clone();
-    let (x, y, z) = (column(k.clone(), 0), column(k.clone(), 1), column(k, 2));
-    let zero = Tensor::<2>::zeros([n, 1], &device);
-    let skew = Tensor::cat(vec![zero.clone(), -z.clone(), y.clone(), z, zero.clone(), -x.clone(), -y, x, zero], 1).reshape([n, 3, 3]);
-    let eye = Tensor::<2>::eye(3, &device).reshape([1, 3, 3]);
-    let s = theta.clone().sin().reshape([n, 1, 1]);
-    let c = (-theta.cos() + 1.0).reshape([n, 1, 1]);
-    eye + skew.clone() * s + skew.clone().matmul(skew) * c
+/// The gradient of an energy with respect to a [`Pose`]: per node, with
+/// respect to the rotation matrix's entries and to the translation.
+pub struct PoseGradient {
+    /// Per node, with respect to the rotation matrix.
+    pub rotations: Vec<Mat3>,
+    /// Per node, with respect to the translation.
+    pub translations: Vec<Vec3>,
+}
+
+impl PoseGradient {
+    /// Zeros for `n` nodes.
+    pub fn zeros(n: usize) -> Self {
+        PoseGradient { rotations: vec![Mat3::ZERO; n], translations: vec![Vec3::ZERO; n] }
+    }
+
+    /// The gradient with respect to the flat parameters of [`Pose::new`].
+    pub fn flat(&self, pose: &Pose) -> Vec<f32> {
+        let rot = pose.rotations.iter().zip(&self.rotations).flat_map(|(r, g)| r.backward(g).to_array());
+        rot.chain(self.translations.iter().flat_map(|t| t.to_array())).collect()
+    }
+}
+
+/// `g += s a b^T`.
+fn add_outer(g: &mut Mat3, s: f32, a: Vec3, b: Vec3) {
+    *g += Mat3::from_cols(a * (s * b.x), a * (s * b.y), a * (s * b.z));
 }
 
 impl Deformer {
-    /// Prepares the template's graph on `device`.
-    pub fn new(t: &Template, device: &Device) -> Self {
+    /// Prepares the template's graph.
+    pub fn new(t: &Template) -> Self {
         let g = &t.graph;
-        let (v, k) = (t.mesh.vertex_count(), g.k);
-        let rest: Vec<f32> = t.mesh.positions.iter().flat_map(|p| std::iter::repeat_n(p.to_array(), k)).flatten().collect();
-        let nodes: Vec<f32> = g.node_positions.iter().flat_map(|p| p.to_array()).collect();
-        let (mut pi, mut pj) = (Vec::new(), Vec::new());
-        for (i, list) in g.neighbours.iter().enumerate() {
-            for &j in list {
-                pi.push(i as i64);
-                pj.push(j as i64);
-            }
-        }
-        let (mut fa, mut fb) = (Vec::new(), Vec::new());
-        for list in topology::edge_faces(&t.mesh.faces).values() {
-            if let [(a, _), (b, _)] = list[..] {
-                fa.push(a as i64);
-                fb.push(b as i64);
-            }
-        }
-        let corner = |c: usize| index_tensor(t.mesh.faces.iter().map(|f| f[c] as i64).collect(), device);
+        let bindings = g.vertex_nodes.iter().zip(&g.vertex_weights).map(|(&n, &w)| (n as usize, w)).collect();
+        let pairs = g.neighbours.iter().enumerate().flat_map(|(i, list)| list.iter().map(move |&j| (i, j as usize))).collect();
+        let face_pairs = topology::edge_faces(&t.mesh.faces)
+            .values()
+            .filter_map(|list| if let [(a, _), (b, _)] = list[..] { Some((a, b)) } else { None })
+            .collect();
         Deformer {
-            k,
-            vertices: v,
-            rest: matrix(rest, v * k, 3, device),
-            nodes: matrix(nodes, g.nodes.len(), 3, device),
-            bind: index_tensor(g.vertex_nodes.iter().map(|&n| n as i64).collect(), device),
-            weights: Tensor::from_data(TensorData::new(g.vertex_weights.clone(), [v, k, 1]), device),
-            pair_i: index_tensor(pi, device),
-            pair_j: index_tensor(pj, device),
-            corners: [corner(0), corner(1), corner(2)],
-            face_a: index_tensor(fa, device),
-            face_b: index_tensor(fb, device),
+            k: g.k,
+            rest: t.mesh.positions.clone(),
+            nodes: g.node_positions.clone(),
+            bindings,
+            pairs,
+            faces: t.mesh.faces.clone(),
+            face_pairs,
             node_count: g.nodes.len(),
             neighbours: g.neighbours.clone(),
         }
     }
 
-    /// Deformed vertex positions `[V, 3]` for node rotations and translations `[N, 3]`.
-    pub fn deform(&self, omega: Tensor<2>, translation: Tensor<2>) -> Tensor<2> {
-        let vk = self.vertices * self.k;
-        let r = rotations(omega).select(0, self.bind.clone()); // [Vk, 3, 3]
-        let g = self.nodes.clone().select(0, self.bind.clone()); // [Vk, 3]
-        let t = translation.select(0, self.bind.clone());
-        // R (v - g) as a broadcast product and a row sum: much faster than
-        // a batched matmul of tens of thousands of 3 x 3 matrices.
-        let local = (self.rest.clone() - g.clone()).reshape([vk, 1, 3]);
-        let moved = (r * local).sum_dim(2).reshape([vk, 3]) + g + t;
-        (moved.reshape([self.vertices, self.k, 3]) * self.weights.clone()).sum_dim(1).reshape([self.vertices, 3])
+    /// The bindings of vertex `v`.
+    fn bindings_of(&self, v: usize) -> &[(usize, f32)] {
+        &self.bindings[v * self.k..(v + 1) * self.k]
     }
 
-    /// As-rigid-as-possible energy of the graph: mean over neighbouring
-    /// nodes of |R_i (g_j - g_i) + g_i + t_i - (g_j + t_j)|^2.
-    pub fn arap(&self, omega: Tensor<2>, translation: Tensor<2>) -> Tensor<1> {
-        let n = self.pair_i.dims()[0];
-        let r = rotations(omega).select(0, self.pair_i.clone());
-        let (gi, gj) = (self.nodes.clone().select(0, self.pair_i.clone()), self.nodes.clone().select(0, self.pair_j.clone()));
-        let (ti, tj) = (translation.clone().select(0, self.pair_i.clone()), translation.select(0, self.pair_j.clone()));
-        let predicted = r.matmul((gj.clone() - gi.clone()).reshape([n, 3, 1])).reshape([n, 3]) + gi + ti;
-        (predicted - gj - tj).powf_scalar(2.0).sum_dim(1).mean()
+    /// Deformed vertex positions: `sum_j w_j (R_j (v - g_j) + g_j + t_j)` over each vertex's nodes.
+    pub fn deform(&self, pose: &Pose) -> Vec<Vec3> {
+        (0..self.rest.len())
+            .map(|v| {
+                self.bindings_of(v)
+                    .iter()
+                    .map(|&(j, w)| w * (pose.rotations[j].matrix * (self.rest[v] - self.nodes[j]) + self.nodes[j] + pose.translations[j]))
+                    .sum()
+            })
+            .collect()
     }
 
-    /// Normal consistency: mean of 1 - cos(angle) between the normals of faces sharing an edge.
-    pub fn normal_consistency(&self, vertices: Tensor<2>) -> Tensor<1> {
-        let [a, b, c] = self.corners.clone().map(|idx| vertices.clone().select(0, idx));
-        let n = cross(b - a.clone(), c - a);
-        let n = n.clone() / (n.powf_scalar(2.0).sum_dim(1) + 1e-20).sqrt();
-        let (na, nb) = (n.clone().select(0, self.face_a.clone()), n.select(0, self.face_b.clone()));
-        (-(na * nb).sum_dim(1) + 1.0).mean()
+    /// Adds to `grad` the gradient of an energy whose gradient with respect
+    /// to the deformed vertices is `dverts`.
+    pub fn deform_backward(&self, dverts: &[Vec3], grad: &mut PoseGradient) {
+        for (v, &d) in dverts.iter().enumerate() {
+            for &(j, w) in self.bindings_of(v) {
+                add_outer(&mut grad.rotations[j], w, d, self.rest[v] - self.nodes[j]);
+                grad.translations[j] += w * d;
+            }
+        }
+    }
+
+    /// As-rigid-as-possible energy of the graph, times `scale`: the mean over
+    /// neighbouring nodes of |R_i (g_j - g_i) + g_i + t_i - (g_j + t_j)|^2;
+    /// its gradient is added to `grad`.
+    pub fn arap(&self, pose: &Pose, scale: f32, grad: &mut PoseGradient) -> f32 {
+        let s = scale / self.pairs.len().max(1) as f32;
+        let mut sum = 0.0f64;
+        for &(i, j) in &self.pairs {
+            let (gi, gj) = (self.nodes[i], self.nodes[j]);
+            let e = pose.rotations[i].matrix * (gj - gi) + gi + pose.translations[i] - gj - pose.translations[j];
+            sum += e.length_squared() as f64;
+            add_outer(&mut grad.rotations[i], 2.0 * s, e, gj - gi);
+            grad.translations[i] += 2.0 * s * e;
+            grad.translations[j] -= 2.0 * s * e;
+        }
+        sum as f32 * s
+    }
+
+    /// Normal consistency of the deformed `verts`, times `scale`: the mean of
+    /// 1 - cos(angle) between the normals of faces sharing an edge; its
+    /// gradient is added to `dverts`.
+    pub fn normal_consistency(&self, verts: &[Vec3], scale: f32, dverts: &mut [Vec3]) -> f32 {
+        let corners = |f: &[u32; 3]| f.map(|i| verts[i as usize]);
+        // Unnormalised normals and their lengths.
+        let raw: Vec<(Vec3, f32)> = self
+            .faces
+            .iter()
+            .map(|f| {
+                let [a, b, c] = corners(f);
+                let n = (b - a).cross(c - a);
+                (n, (n.length_squared() + 1e-20).sqrt())
+            })
+            .collect();
+        let unit: Vec<Vec3> = raw.iter().map(|(n, l)| *n / *l).collect();
+        let s = scale / self.face_pairs.len().max(1) as f32;
+        let mut sum = 0.0f64;
+        let mut dunit = vec![Vec3::ZERO; unit.len()];
+        for &(a, b) in &self.face_pairs {
+            sum += (1.0 - unit[a].dot(unit[b])) as f64;
+            dunit[a] -= s * unit[b];
+            dunit[b] -= s * unit[a];
+        }
+        for (f, ((du, u), (_, l))) in self.faces.iter().zip(dunit.iter().zip(&unit).zip(&raw)) {
+            // Through the normalisation, then the cross product n = (b - a) x (c - a).
+            let dn = (*du - *u * u.dot(*du)) / *l;
+            let [a, b, c] = corners(f);
+            let (e1, e2) = (b - a, c - a);
+            let (db, dc) = (e2.cross(dn), dn.cross(e1));
+            dverts[f[0] as usize] -= db + dc;
+            dverts[f[1] as usize] += db;
+            dverts[f[2] as usize] += dc;
+        }
+        sum as f32 * s
     }
 }

@@ -13,12 +13,15 @@ mod deform;
 mod error;
 mod figures;
 mod frame;
+#[cfg(test)]
+mod gradient_tests;
 mod inputs;
 mod mask_choice;
 mod optimize;
 mod regions;
 mod report;
 mod review;
+mod rotation;
 mod scaling;
 mod silhouette;
 
@@ -33,7 +36,6 @@ pub mod texture {
 /// stable interface.
 #[doc(hidden)]
 pub mod pieces {
-    pub use crate::deform::{rotations, Deformer};
     pub use crate::frame::{mask_box, WorkFrame};
 }
 
@@ -41,7 +43,6 @@ use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use burn::tensor::Device;
 use cloth2tex_mesh::{Mesh, Panel, Template};
 use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, UvRaster};
 use glam::Vec2;
@@ -245,13 +246,11 @@ fn automatic_scaling(template: &Template, views: [&View; 2], work_size: u32, log
 fn match_silhouettes(template: &Template, targets: &[ViewTarget], cfg: &FitConfig, log: &mut Log) -> Result<(Mesh, Vec<f32>), FitError> {
     let t0 = Instant::now();
     (log.events)(Event::Stage("silhouette", cfg.steps));
-    let device = Device::flex().autodiff();
-    let deformer = deform::Deformer::new(template, &device);
-    let faces = cloth2tex_raster::faces_tensor(&template.mesh.faces, &device);
+    let deformer = deform::Deformer::new(template);
     let (lo, hi) = template.mesh.bounds();
     let extent = lo.abs().max(hi.abs()).max_element();
     let events = &mut *log.events;
-    let fitted = silhouette::fit(&deformer, &faces, extent, targets, &cfg.weights, cfg.steps, cfg.optimizer, cfg.sigma, &device, &mut |s, l| {
+    let fitted = silhouette::fit(&deformer, &template.mesh.faces, extent, targets, &cfg.weights, cfg.steps, cfg.optimizer, cfg.sigma, &mut |s, l| {
         events(Event::Step(s, l))
     });
     if fitted.losses.iter().any(|l| !l.is_finite()) || fitted.positions.iter().any(|p| !p.is_finite()) {

@@ -2,14 +2,14 @@
 //! optimised with Adam against silhouette IoU, landmarks, ARAP and normal
 //! consistency on both views at once (the paper's weights, cosine decay).
 
-use burn::tensor::{Device, Int, Tensor, TensorData};
-use cloth2tex_raster::{soft_silhouette, OrthoCamera, Projection};
+use cloth2tex_raster::plain::{soft_silhouette_backward, soft_silhouette_forward};
+use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Vec2, Vec3};
 use image::GrayImage;
 
 use crate::adam::Adam;
 use crate::config::{Optimizer, Weights};
-use crate::deform::{index_tensor, matrix, Deformer};
+use crate::deform::{Deformer, Pose, PoseGradient};
 use crate::regions::regions;
 
 /// What one view contributes to the loss.
@@ -22,9 +22,6 @@ pub struct ViewTarget {
     pub landmarks: Vec<(u32, Vec2)>,
 }
 
-/// Landmark vertex indices and their target pixels `[L, 2]`.
-type LandmarkTensors = (Tensor<1, Int>, Tensor<2>);
-
 /// The optimisation's outcome.
 pub struct Fitted {
     /// Deformed vertex positions of the best step.
@@ -35,26 +32,36 @@ pub struct Fitted {
     pub best_step: usize,
 }
 
-fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().try_into_vec_as::<f32>().expect("f32")
-}
-
 /// The sharpness (pixels squared) from which the silhouette term is
 /// computed at half the working resolution.
 const HALF_FROM_SIGMA: f32 = 4.0;
 
-/// `mask` at half its resolution (the mean of each 2 x 2 block), or `None`
-/// when a side is odd.
-fn half_mask(mask: &Tensor<2>) -> Option<Tensor<2>> {
-    let [h, w] = mask.dims();
-    (h % 2 == 0 && w % 2 == 0).then(|| mask.clone().reshape([h / 2, 2, w / 2, 2]).mean_dim(3).mean_dim(1).reshape([h / 2, w / 2]))
+/// A view's mask as 0 / 1 per pixel, and at half its resolution (the mean
+/// of each 2 x 2 block) where both sides are even.
+pub(crate) struct Masks {
+    full: Vec<f32>,
+    half: Option<Vec<f32>>,
 }
 
-/// Soft IoU loss 1 - sum(A M) / sum(A + M - A M).
-fn iou_loss(a: Tensor<2>, m: Tensor<2>) -> Tensor<1> {
-    let inter = (a.clone() * m.clone()).sum();
-    let union = (a.clone() + m.clone() - a * m).sum();
-    -(inter / (union + 1e-6)) + 1.0
+impl Masks {
+    pub(crate) fn new(mask: &GrayImage) -> Self {
+        let full: Vec<f32> = mask.as_raw().iter().map(|&x| if x > 127 { 1.0 } else { 0.0 }).collect();
+        let (w, h) = (mask.width() as usize, mask.height() as usize);
+        let half = (h % 2 == 0 && w % 2 == 0).then(|| {
+            let at = |x: usize, y: usize| full[y * w + x];
+            (0..h / 2).flat_map(|y| (0..w / 2).map(move |x| (y, x))).map(|(y, x)| 0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1))).collect()
+        });
+        Masks { full, half }
+    }
+}
+
+/// Soft IoU loss `1 - sum(A M) / sum(A + M - A M)` of the coverage `a`
+/// and the mask `m`, and its gradient with respect to `a` times `scale`.
+fn iou_loss(a: &[f32], m: &[f32], scale: f32) -> (f32, Vec<f32>) {
+    let (inter, union) = a.iter().zip(m).fold((0f64, 0f64), |(i, u), (&a, &m)| (i + (a * m) as f64, u + (a + m - a * m) as f64));
+    let union = union + 1e-6;
+    let grad = m.iter().map(|&m| (-(m as f64 * union - inter * (1.0 - m as f64)) / (union * union)) as f32 * scale).collect();
+    ((1.0 - inter / union) as f32, grad)
 }
 
 /// First learning rate (radians for rotations; times the garment's extent
@@ -88,13 +95,89 @@ const LR_END: f32 = 0.1;
 /// where the silhouette term cannot see (and so cannot pull back) them.
 const OUTSIDE_WEIGHT: f32 = 0.01;
 
-/// Sum of squared distances (pixels) of projected vertices `[V, 3]` beyond the `w` x `h` image.
-fn outside_frame(pix: Tensor<2>, w: u32, h: u32, device: &Device) -> Tensor<1> {
-    let nv = pix.dims()[0];
-    let xy = pix.slice([0..nv, 0..2]);
-    let size = Tensor::<1>::from_floats([w as f32, h as f32], device).reshape([1, 2]);
-    let beyond = xy.clone().neg().clamp_min(0.0) + (xy - size).clamp_min(0.0);
-    beyond.powf_scalar(2.0).sum()
+/// Sum of squared distances (pixels) of projected vertices beyond the `w`
+/// x `h` image, times `scale`; its gradient is added to `dpix`.
+fn outside_frame(pix: &[Vec3], (w, h): (u32, u32), scale: f32, dpix: &mut [Vec3]) -> f32 {
+    let size = Vec2::new(w as f32, h as f32);
+    let mut sum = 0.0;
+    for (p, d) in pix.iter().zip(dpix) {
+        let xy = p.truncate();
+        let beyond = (-xy).max(Vec2::ZERO) + (xy - size).max(Vec2::ZERO);
+        let sign = Vec2::select(xy.cmplt(Vec2::ZERO), Vec2::NEG_ONE, Vec2::ONE);
+        sum += beyond.length_squared();
+        *d += (2.0 * scale * beyond * sign).extend(0.0);
+    }
+    sum * scale
+}
+
+/// Mean squared distance of the landmark vertices' projections to their
+/// targets, in pixels of a 512-pixel image (as the paper's weight assumes),
+/// times `scale`; its gradient is added to `dpix`.
+fn landmark_distance(pix: &[Vec3], landmarks: &[(u32, Vec2)], (w, h): (u32, u32), scale: f32, dpix: &mut [Vec3]) -> f32 {
+    let to512 = 512.0 / w.max(h) as f32;
+    let s = scale * to512 * to512 / landmarks.len().max(1) as f32;
+    let mut sum = 0.0;
+    for &(v, target) in landmarks {
+        let e = pix[v as usize].truncate() - target;
+        sum += e.length_squared();
+        dpix[v as usize] += (2.0 * s * e).extend(0.0);
+    }
+    sum * s
+}
+
+/// One view's silhouette, frame and landmark terms at the deformed `verts`
+/// for the sharpness `sigma`; their gradient is added to `dverts`.
+fn view_energy(view: &ViewTarget, masks: &Masks, faces: &[[u32; 3]], verts: &[Vec3], sigma: f32, weights: &Weights, dverts: &mut [Vec3]) -> f32 {
+    let camera = &view.camera;
+    let size = camera.size();
+    let pix: Vec<Vec3> = verts.iter().map(|&p| camera.project(p)).collect();
+    // A wide silhouette at half the resolution, with a quarter of the sigma
+    // (the same blur), has each face visit a quarter of the pixels: catalog
+    // IoU unchanged (docs/method.md).
+    let (pts, mask, (w, h), s, to_pix) = match &masks.half {
+        Some(half) if sigma >= HALF_FROM_SIGMA => (pix.iter().map(|p| Vec3::new(0.5 * p.x, 0.5 * p.y, p.z)).collect(), half, (size.0 / 2, size.1 / 2), sigma / 4.0, 0.5),
+        _ => (pix.clone(), &masks.full, size, sigma, 1.0),
+    };
+    let (w, h) = (w as usize, h as usize);
+    let alpha = soft_silhouette_forward(&pts, faces, h, w, s);
+    let (iou, dalpha) = iou_loss(&alpha, mask, weights.silhouette);
+    let dsil = soft_silhouette_backward(&pts, faces, h, w, s, &alpha, &dalpha);
+    let mut dpix: Vec<Vec3> = dsil.chunks_exact(3).map(|g| Vec3::from_slice(g) * to_pix).collect();
+    let mut loss = iou * weights.silhouette;
+    loss += outside_frame(&pix, size, OUTSIDE_WEIGHT, &mut dpix);
+    loss += landmark_distance(&pix, &view.landmarks, size, weights.landmarks, &mut dpix);
+    // The camera is affine with a diagonal matrix: its entries are the
+    // projection of (1, 1, 1) less that of the origin.
+    let jacobian = camera.project(Vec3::ONE) - camera.project(Vec3::ZERO);
+    for (d, p) in dverts.iter_mut().zip(dpix) {
+        *d += p * jacobian;
+    }
+    loss
+}
+
+/// The total energy of silhouette matching at `params` (see [`Pose::new`])
+/// and its gradient, for the step's `sigma` and ARAP and normal-consistency
+/// weights.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn energy(
+    deformer: &Deformer,
+    faces: &[[u32; 3]],
+    views: &[(&ViewTarget, Masks)],
+    params: &[f32],
+    sigma: f32,
+    (w_arap, w_norm): (f32, f32),
+    weights: &Weights,
+) -> (f32, Vec<f32>) {
+    let pose = Pose::new(params);
+    let verts = deformer.deform(&pose);
+    let mut grad = PoseGradient::zeros(deformer.node_count);
+    let mut dverts = vec![Vec3::ZERO; verts.len()];
+    let mut loss = deformer.arap(&pose, w_arap, &mut grad) + deformer.normal_consistency(&verts, w_norm, &mut dverts);
+    for (view, masks) in views {
+        loss += view_energy(view, masks, faces, &verts, sigma, weights, &mut dverts);
+    }
+    deformer.deform_backward(&dverts, &mut grad);
+    (loss, grad.flat(&pose))
 }
 
 /// Runs `steps` Adam steps with the soft-silhouette sharpness annealed from
@@ -102,14 +185,13 @@ fn outside_frame(pix: Tensor<2>, w: u32, h: u32, device: &Device) -> Tensor<1> {
 #[allow(clippy::too_many_arguments)]
 pub fn fit(
     deformer: &Deformer,
-    faces: &Tensor<2, Int>,
+    faces: &[[u32; 3]],
     extent: f32,
     views: &[ViewTarget],
     weights: &Weights,
     steps: usize,
     optimizer: Optimizer,
     sigma: (f32, f32),
-    device: &Device,
     progress: &mut dyn FnMut(usize, f32),
 ) -> Fitted {
     let n = deformer.node_count;
@@ -127,26 +209,7 @@ pub fn fit(
     };
     let lr0 = first_lr(optimizer);
     let lr: Vec<f32> = (0..n * 6).map(|i| if i < n * 3 { lr0 } else { lr0 * extent }).collect();
-    let masks: Vec<Tensor<2>> = views
-        .iter()
-        .map(|v| {
-            let m: Vec<f32> = v.mask.as_raw().iter().map(|&x| if x > 127 { 1.0 } else { 0.0 }).collect();
-            Tensor::from_data(TensorData::new(m, [v.mask.height() as usize, v.mask.width() as usize]), device)
-        })
-        .collect();
-    let halves: Vec<Option<Tensor<2>>> = masks.iter().map(half_mask).collect();
-    // Projected pixels to half-resolution pixels (depth kept).
-    let to_half = Tensor::<1>::from_floats([0.5, 0.5, 1.0], device).reshape([1, 3]);
-    let landmark_data: Vec<Option<LandmarkTensors>> = views
-        .iter()
-        .map(|v| {
-            (!v.landmarks.is_empty()).then(|| {
-                let idx = index_tensor(v.landmarks.iter().map(|(i, _)| *i as i64).collect(), device);
-                let tgt = matrix(v.landmarks.iter().flat_map(|(_, p)| [p.x, p.y]).collect(), v.landmarks.len(), 2, device);
-                (idx, tgt)
-            })
-        })
-        .collect();
+    let views: Vec<(&ViewTarget, Masks)> = views.iter().map(|v| (v, Masks::new(&v.mask))).collect();
     let (mut best, mut best_step, mut losses) = ((f32::INFINITY, params.clone()), 0, Vec::with_capacity(steps));
     for step in 0..steps {
         let decay = 0.5 * (1.0 + (std::f32::consts::PI * step as f32 / steps.max(1) as f32).cos());
@@ -154,36 +217,7 @@ pub fn fit(
         let w_norm = weights.normal_end + (weights.normal - weights.normal_end) * decay;
         // Coarse to fine: a wide silhouette first reaches mask pixels far from the template.
         let sigma = sigma.1 + (sigma.0 - sigma.1) * decay;
-        let p = Tensor::<2>::from_data(TensorData::new(params.clone(), [2 * n, 3]), device).require_grad();
-        let omega = p.clone().slice([0..n, 0..3]);
-        let trans = p.clone().slice([n..2 * n, 0..3]);
-        let verts = deformer.deform(omega.clone(), trans.clone());
-        let mut loss = (deformer.arap(omega, trans) / (extent * extent)) * w_arap
-            + deformer.normal_consistency(verts.clone()) * w_norm;
-        for (((v, mask), half), lm) in views.iter().zip(&masks).zip(&halves).zip(&landmark_data) {
-            let pix = v.camera.project_tensor(verts.clone());
-            let (w, h) = v.camera.size();
-            let iou = match half {
-                // A wide silhouette at half the resolution, with a quarter
-                // of the sigma (the same blur), has each face visit a
-                // quarter of the pixels: catalog IoU unchanged (docs/method.md).
-                Some(half) if sigma >= HALF_FROM_SIGMA => {
-                    let sil = soft_silhouette(pix.clone() * to_half.clone(), faces.clone(), h as usize / 2, w as usize / 2, sigma / 4.0);
-                    iou_loss(sil, half.clone())
-                }
-                _ => iou_loss(soft_silhouette(pix.clone(), faces.clone(), h as usize, w as usize, sigma), mask.clone()),
-            };
-            loss = loss + iou * weights.silhouette;
-            loss = loss + outside_frame(pix.clone(), w, h, device) * OUTSIDE_WEIGHT;
-            if let Some((idx, tgt)) = lm {
-                let m = idx.dims()[0];
-                // Distances in pixels of a 512-pixel image, as the paper's weight assumes.
-                let to512 = 512.0 / w.max(h) as f32;
-                let xy = pix.select(0, idx.clone()).slice([0..m, 0..2]);
-                loss = loss + ((xy - tgt.clone()) * to512).powf_scalar(2.0).sum_dim(1).mean() * weights.landmarks;
-            }
-        }
-        let value = values(loss.clone())[0];
+        let (value, g) = energy(deformer, faces, &views, &params, sigma, (w_arap / (extent * extent), w_norm), weights);
         losses.push(value);
         if !value.is_finite() {
             break;
@@ -192,16 +226,11 @@ pub fn fit(
             best = (value, params.clone());
             best_step = step;
         }
-        let grads = loss.backward();
-        let g = values(p.grad(&grads).expect("parameters have a gradient"));
         // The step size decays with the same cosine: late steps refine
         // instead of random-walking the nodes the silhouette does not see.
         let scaled: Vec<f32> = lr.iter().map(|l| l * (LR_END + (1.0 - LR_END) * decay)).collect();
         adam.step(&mut params, &g, &scaled);
         progress(step, value);
     }
-    let p = Tensor::<2>::from_data(TensorData::new(best.1, [2 * n, 3]), device);
-    let verts = deformer.deform(p.clone().slice([0..n, 0..3]), p.slice([n..2 * n, 0..3]));
-    let positions = values(verts).chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
-    Fitted { positions, losses, best_step }
+    Fitted { positions: deformer.deform(&Pose::new(&best.1)), losses, best_step }
 }

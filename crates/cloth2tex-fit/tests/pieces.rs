@@ -1,47 +1,12 @@
 //! The fitter's pieces: frames, rotations, deformation energies, inputs.
 
-use burn::tensor::{Device, Tensor, TensorData};
-use cloth2tex_fit::pieces::{rotations, Deformer};
 use cloth2tex_fit::pieces::WorkFrame;
 use cloth2tex_fit::{write_labelme, View};
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
 use cloth2tex_raster::{OrthoCamera, Projection};
-use cloth2tex_test_support::{tmp, values};
-use glam::{Quat, Vec2, Vec3};
+use cloth2tex_test_support::tmp;
+use glam::{Vec2, Vec3};
 use image::{GrayImage, Luma, Rgb, RgbImage};
-
-#[test]
-fn rodrigues_matches_quaternions() {
-    let omegas = [Vec3::new(0.3, -0.2, 0.5), Vec3::new(0.0, 0.0, 0.0), Vec3::new(-1.2, 0.4, 0.1)];
-    let flat: Vec<f32> = omegas.iter().flat_map(|o| o.to_array()).collect();
-    let r = values(rotations(Tensor::from_data(TensorData::new(flat, [3, 3]), &Device::flex())));
-    let v = Vec3::new(0.7, -0.1, 0.4);
-    for (i, o) in omegas.iter().enumerate() {
-        let q = if o.length() > 0.0 { Quat::from_axis_angle(o.normalize(), o.length()) } else { Quat::IDENTITY };
-        let m = &r[9 * i..9 * i + 9];
-        let rv = Vec3::new(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z, m[6] * v.x + m[7] * v.y + m[8] * v.z);
-        assert!(rv.distance(q * v) < 1e-5, "{o}: {rv} vs {}", q * v);
-    }
-}
-
-#[test]
-fn zero_parameters_keep_the_template_and_cost_nothing() {
-    let t = Template::builtin("skirt", &BuildOptions { vertices: 1500, ..Default::default() }).unwrap();
-    let device = Device::flex();
-    let d = Deformer::new(&t, &device);
-    let zeros = Tensor::<2>::zeros([d.node_count, 3], &device);
-    let moved = values(d.deform(zeros.clone(), zeros.clone()));
-    for (i, p) in t.mesh.positions.iter().enumerate() {
-        assert!(Vec3::new(moved[3 * i], moved[3 * i + 1], moved[3 * i + 2]).distance(*p) < 1e-5);
-    }
-    assert!(values(d.arap(zeros.clone(), zeros.clone()))[0] < 1e-10);
-    // A rigid shift of every node costs no ARAP either.
-    let shift = Tensor::<2>::ones([d.node_count, 3], &device) * 0.1;
-    assert!(values(d.arap(zeros.clone(), shift))[0] < 1e-8);
-    // The inflated template is smooth: neighbouring normals agree.
-    let rest = values(d.normal_consistency(d.deform(zeros.clone(), zeros)))[0];
-    assert!(rest < 0.05, "normal consistency at rest {rest}");
-}
 
 /// A 300 x 200 mask with the garment at x 100..220, y 40..180.
 fn box_mask() -> GrayImage {

@@ -126,23 +126,61 @@ fn pixel_box(tri: [Vec2; 3], r: f32, h: usize, w: usize) -> Option<(usize, usize
     (x0 <= x1 && y0 <= y1).then_some((x0 as usize, x1 as usize, y0 as usize, y1 as usize))
 }
 
+/// The pixels a pass leaves out, with their summed-area table, so that a
+/// face whose whole cut-off box is left out is skipped at once (most faces
+/// lie deep inside the silhouette, where the coverage has saturated).
+pub(super) struct Skip<'a> {
+    mask: &'a [bool],
+    /// Left-out pixels in `[0, x) x [0, y)` at `y * (w + 1) + x`.
+    table: Vec<u32>,
+    w: usize,
+}
+
+impl<'a> Skip<'a> {
+    /// The pixels `mask` marks in an image `w` pixels wide (an empty mask: none).
+    pub(super) fn new(mask: &'a [bool], w: usize) -> Self {
+        let h = mask.len() / w.max(1);
+        let mut table = vec![0u32; (w + 1) * (h + 1)];
+        for y in 0..h {
+            let mut row = 0;
+            for x in 0..w {
+                row += u32::from(mask[y * w + x]);
+                table[(y + 1) * (w + 1) + x + 1] = table[y * (w + 1) + x + 1] + row;
+            }
+        }
+        Skip { mask, table, w }
+    }
+
+    /// Whether every pixel of the box `[x0, x1] x [y0, y1]` is left out.
+    pub(super) fn all(&self, (x0, x1, y0, y1): (usize, usize, usize, usize)) -> bool {
+        if self.mask.is_empty() {
+            return false;
+        }
+        let at = |x: usize, y: usize| self.table[y * (self.w + 1) + x];
+        let n = at(x1 + 1, y1 + 1) + at(x0, y0) - at(x0, y1 + 1) - at(x1 + 1, y0);
+        n as usize == (x1 + 1 - x0) * (y1 + 1 - y0)
+    }
+
+    fn has(&self, i: usize) -> bool {
+        self.mask.get(i) == Some(&true)
+    }
+}
+
 /// Calls `visit(pixel index, signed d^2, edge, t)` for every pixel within
 /// the cut-off of face `tri`, except those `skip` marks.
-fn for_near_pixels(
-    tri: [Vec2; 3],
-    sigma: f32,
-    (h, w): (usize, usize),
-    skip: &[bool],
-    mut visit: impl FnMut(usize, f32, usize, f32),
-) {
+fn for_near_pixels(tri: [Vec2; 3], sigma: f32, (h, w): (usize, usize), skip: &Skip, mut visit: impl FnMut(usize, f32, usize, f32)) {
     let r = soft_cutoff(sigma);
-    let Some((x0, x1, y0, y1)) = pixel_box(tri, r, h, w) else { return };
+    let Some(bounds) = pixel_box(tri, r, h, w) else { return };
+    if skip.all(bounds) {
+        return;
+    }
+    let (x0, x1, y0, y1) = bounds;
     let face = SoftFace::new(tri);
     let r2 = r * r;
     for y in y0..=y1 {
         for x in x0..=x1 {
             let i = y * w + x;
-            if skip.get(i) == Some(&true) {
+            if skip.has(i) {
                 continue;
             }
             let (sd, k, t) = face.signed_distance(Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
@@ -192,8 +230,9 @@ pub fn saturation_radius(sigma: f32) -> usize {
 
 fn soft_accumulate(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, sigma: f32, skip: &[bool]) -> Vec<f32> {
     let table = SigmoidTable::get();
+    let left_out = Skip::new(skip, w);
     let log_open = par_scatter(faces.len(), h * w, &mut [], |f, acc, _| {
-        for_near_pixels(corners(pix, faces[f]), sigma, (h, w), skip, |i, sd, _, _| {
+        for_near_pixels(corners(pix, faces[f]), sigma, (h, w), &left_out, |i, sd, _, _| {
             acc[i] += table.log_open(sd / sigma);
         });
     });
@@ -236,6 +275,7 @@ pub fn soft_silhouette_backward(
     // Saturated pixels (alpha exactly 1) and pixels without gradient add nothing.
     let silent: Vec<bool> = alpha.iter().zip(grad).map(|(&a, &g)| a >= 1.0 || g == 0.0).collect();
     let table = SigmoidTable::get();
+    let silent = Skip::new(&silent, w);
     let per_face: Vec<[Vec2; 3]> = faces
         .par_iter()
         .map(|t| {

@@ -4,7 +4,9 @@
 //! equal lookups of each pixel alone; a flat texture gives exactly no UV
 //! gradient (so later backward passes can skip those pixels); the texture
 //! gradient summed from per-thread accumulators equals a plain scatter;
-//! pixel spans found by integer rounding equal those of `ceil` / `floor`.
+//! pixel spans found by integer rounding equal those of `ceil` / `floor`;
+//! the summed-area table that skips faces whose whole box is left out
+//! agrees with counting the box's pixels.
 
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
@@ -99,4 +101,24 @@ fn pixel_spans_round_like_ceil_and_floor() {
         let last = ((hi - 0.5).floor() as i64).min(59);
         assert_eq!(kernels::centre_span(lo, hi, 60), (first, last), "span of [{lo}, {hi}]");
     }
+}
+
+#[test]
+fn boxes_left_out_agree_with_their_pixels() {
+    let mut r = SplitMix64(9);
+    let (w, h) = (23, 17);
+    // A mask that is mostly left out, with scattered holes.
+    let mask: Vec<bool> = (0..w * h).map(|_| r.next_f32() < 0.97).collect();
+    let skip = kernels::soft_silhouette::Skip::new(&mask, w);
+    let mut seen = [0usize; 2];
+    for _ in 0..2000 {
+        let (a, b) = ((r.next_f32() * w as f32) as usize, (r.next_f32() * w as f32) as usize);
+        let (c, d) = ((r.next_f32() * h as f32) as usize, (r.next_f32() * h as f32) as usize);
+        let (x0, x1, y0, y1) = (a.min(b), a.max(b), c.min(d), c.max(d));
+        let brute = (y0..=y1).all(|y| (x0..=x1).all(|x| mask[y * w + x]));
+        assert_eq!(skip.all((x0, x1, y0, y1)), brute, "box {x0}..={x1} x {y0}..={y1}");
+        seen[usize::from(brute)] += 1;
+    }
+    assert!(seen.iter().all(|&n| n > 100), "both answers drawn: {seen:?}");
+    assert!(!kernels::soft_silhouette::Skip::new(&[], w).all((0, 0, 0, 0)), "an empty mask leaves nothing out");
 }
