@@ -33,8 +33,9 @@ pub struct Fitted {
 }
 
 /// The sharpness (pixels squared) from which the silhouette term is
-/// computed at half the working resolution.
-const HALF_FROM_SIGMA: f32 = 4.0;
+/// computed at half the working resolution, with a quarter of the sigma
+/// (the same blur): the first four fifths of the steps.
+const HALF_FROM_SIGMA: f32 = 1.0;
 
 /// A view's mask as 0 / 1 per pixel, and at half its resolution (the mean
 /// of each 2 x 2 block) where both sides are even.
@@ -131,9 +132,8 @@ fn view_energy(view: &ViewTarget, masks: &Masks, faces: &[[u32; 3]], verts: &[Ve
     let camera = &view.camera;
     let size = camera.size();
     let pix: Vec<Vec3> = verts.iter().map(|&p| camera.project(p)).collect();
-    // A wide silhouette at half the resolution, with a quarter of the sigma
-    // (the same blur), has each face visit a quarter of the pixels: catalog
-    // IoU unchanged (docs/method.md).
+    // Wide blurs at half the resolution, with a quarter of the sigma (the
+    // same blur): each face visits a quarter of the pixels (docs/method.md).
     let (pts, mask, (w, h), s, to_pix) = match &masks.half {
         Some(half) if sigma >= HALF_FROM_SIGMA => (pix.iter().map(|p| Vec3::new(0.5 * p.x, 0.5 * p.y, p.z)).collect(), half, (size.0 / 2, size.1 / 2), sigma / 4.0, 0.5),
         _ => (pix.clone(), &masks.full, size, sigma, 1.0),
