@@ -1,7 +1,7 @@
 //! Embedded deformation: per-node axis-angle rotations and translations move
 //! the template's vertices, with the ARAP and normal-consistency energies
 //! that keep the surface plausible. Plain Rust with hand-written gradients
-//! (checked against finite differences in tests/pieces.rs): a step of
+//! (checked against finite differences in src/gradient_tests.rs): a step of
 //! silhouette matching costs about a millisecond here, where burn's autodiff
 //! graph of the same energies took more than half of each step.
 

@@ -134,14 +134,18 @@ fn view_energy(view: &ViewTarget, masks: &Masks, faces: &[[u32; 3]], verts: &[Ve
     let pix: Vec<Vec3> = verts.iter().map(|&p| camera.project(p)).collect();
     // Wide blurs at half the resolution, with a quarter of the sigma (the
     // same blur): each face visits a quarter of the pixels (docs/method.md).
+    let halved: Vec<Vec3>;
     let (pts, mask, (w, h), s, to_pix) = match &masks.half {
-        Some(half) if sigma >= HALF_FROM_SIGMA => (pix.iter().map(|p| Vec3::new(0.5 * p.x, 0.5 * p.y, p.z)).collect(), half, (size.0 / 2, size.1 / 2), sigma / 4.0, 0.5),
-        _ => (pix.clone(), &masks.full, size, sigma, 1.0),
+        Some(half) if sigma >= HALF_FROM_SIGMA => {
+            halved = pix.iter().map(|p| Vec3::new(0.5 * p.x, 0.5 * p.y, p.z)).collect();
+            (&halved[..], half, (size.0 / 2, size.1 / 2), sigma / 4.0, 0.5)
+        }
+        _ => (&pix[..], &masks.full, size, sigma, 1.0),
     };
     let (w, h) = (w as usize, h as usize);
-    let alpha = soft_silhouette_forward(&pts, faces, h, w, s);
+    let alpha = soft_silhouette_forward(pts, faces, h, w, s);
     let (iou, dalpha) = iou_loss(&alpha, mask, weights.silhouette);
-    let dsil = soft_silhouette_backward(&pts, faces, h, w, s, &alpha, &dalpha);
+    let dsil = soft_silhouette_backward(pts, faces, h, w, s, &alpha, &dalpha);
     let mut dpix: Vec<Vec3> = dsil.chunks_exact(3).map(|g| Vec3::from_slice(g) * to_pix).collect();
     let mut loss = iou * weights.silhouette;
     loss += outside_frame(&pix, size, OUTSIDE_WEIGHT, &mut dpix);

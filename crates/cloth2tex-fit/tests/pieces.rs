@@ -1,4 +1,5 @@
-//! The fitter's pieces: frames, rotations, deformation energies, inputs.
+//! The fitter's pieces: frames, inputs, baking and automatic scaling (the
+//! rotations and energies are checked in src/gradient_tests.rs).
 
 use cloth2tex_fit::pieces::WorkFrame;
 use cloth2tex_fit::{write_labelme, View};
