@@ -139,10 +139,15 @@ pub fn garment_candidates(image: &RgbImage, opts: &SegmentOptions) -> Result<Vec
 const ALIKE_IOU: f32 = 0.995;
 
 fn alike(a: &GrayImage, b: &GrayImage) -> bool {
+    let on = |m: &GrayImage| m.as_raw().iter().map(|&v| v > 127).collect::<Vec<bool>>();
+    alike_masks(&on(a), &on(b))
+}
+
+fn alike_masks(a: &[bool], b: &[bool]) -> bool {
     let (mut inter, mut union) = (0usize, 0usize);
-    for (p, q) in a.as_raw().iter().zip(b.as_raw()) {
-        inter += usize::from(*p > 127 && *q > 127);
-        union += usize::from(*p > 127 || *q > 127);
+    for (p, q) in a.iter().zip(b) {
+        inter += usize::from(*p && *q);
+        union += usize::from(*p || *q);
     }
     inter as f32 >= ALIKE_IOU * union.max(1) as f32
 }
@@ -160,21 +165,34 @@ fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<
     let plain = match opts.tolerance {
         Some(t) => vec![(segment(image, &bg.with_tolerance(t).matches_all(raw), None, opts)?, method(t, false))],
         None => {
-            // The garment at the border's own tolerance; then, preferred where
-            // they keep enough of it, the garment clear of soft shadows and
-            // edge halos (a white garment on white loses much to them).
-            let low = segment(image, &bg.matches_all(raw), None, opts)?;
+            // The garment at the border's own tolerance (`low`); then,
+            // preferred in this order where they keep enough of it: clear of
+            // soft shadows and edge halos at a tolerance that ignores halos,
+            // clear of soft shadows at the border's own tolerance (a garment
+            // lighter than its ground keeps itself there), clear of halos.
             let area = |m: &[bool]| m.iter().filter(|&&b| b).count() as f32;
+            let clear_of_shadows = |m: &[bool], fuller: &[bool]| area(m) >= SHADOW_KEEP_SHARE * area(fuller) && shadow_like(m, fuller, w, h);
+            let low_background = bg.matches_all(raw);
+            let low = segment(image, &low_background, None, opts)?;
+            // (Where crossing shadows changes nothing, the mask is `low`'s.)
+            let low_shadowless = segment(image, &low_background, Some(&bg.shadows(raw, &low_background)), opts)
+                .ok()
+                .filter(|m| !alike_masks(m, &low));
+            let low_shadow_kept = low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low));
             let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
             let high_background = high.matches_all(raw);
             let halo = segment(image, &high_background, None, opts).ok();
             let shadowless = segment(image, &high_background, Some(&high.shadows(raw, &high_background)), opts).ok();
             let halo_kept = halo.as_ref().is_some_and(|m| area(m) >= KEEP_SHARE * area(&low));
-            let shadow_kept = shadowless.as_ref().is_some_and(|m| {
-                area(m) >= SHADOW_KEEP_SHARE * area(&low) && shadow_like(m, if halo_kept { halo.as_ref().unwrap() } else { &low }, w, h)
-            });
+            // Where the shadows found at the border's tolerance are kept, the
+            // higher tolerance may take only a little more than they do.
+            let least = KEEP_SHARE * area(if low_shadow_kept { low_shadowless.as_ref().unwrap() } else { &low });
+            let shadow_kept = shadowless
+                .as_ref()
+                .is_some_and(|m| clear_of_shadows(m, if halo_kept { halo.as_ref().unwrap() } else { &low }) && area(m) >= least);
             let mut found = [
                 (shadow_kept, shadowless.map(|m| (m, method(high.tolerance, true)))),
+                (low_shadow_kept, low_shadowless.map(|m| (m, method(bg.tolerance, true)))),
                 (halo_kept, halo.map(|m| (m, method(high.tolerance, false)))),
                 (true, Some((low, method(bg.tolerance, false)))),
             ];
@@ -362,6 +380,35 @@ mod tests {
         let mask = garment_mask(&img, &SegmentOptions::default()).unwrap();
         let iou = iou(&mask, &truth);
         assert!(iou > 0.98, "IoU {iou}");
+    }
+
+    #[test]
+    fn a_white_garment_on_a_tinted_ground_loses_its_shadow_but_not_itself() {
+        // A white blob on a pale pink ground, with a soft shadow down and to
+        // the right that fades from 0.9 of the ground to none over 12 pixels.
+        // At a tolerance that ignores halos the white is ground; at the
+        // border's own tolerance the shadow is crossed and the blob stays.
+        let (w, h) = (160u32, 140u32);
+        let ellipse = |x: f32, y: f32| ((x - 80.0) / 40.0).powi(2) + ((y - 65.0) / 35.0).powi(2);
+        let ground = [232.0, 223.0, 227.0];
+        let img = RgbImage::from_fn(w, h, |x, y| {
+            let (x, y) = (x as f32, y as f32);
+            if ellipse(x, y) < 1.0 {
+                return Rgb([240, 236, 238]);
+            }
+            // Distance outside the shadow's own ellipse, shifted by (6, 8).
+            let beyond = (ellipse(x - 6.0, y - 8.0).sqrt() - 1.0) * 38.0;
+            let k = if beyond < 0.0 { 0.9 } else { 1.0 - 0.1 * (1.0 - beyond / 12.0).max(0.0) };
+            Rgb(ground.map(|c| (k * c).round() as u8))
+        });
+        let truth: Vec<bool> = (0..w * h).map(|i| ellipse((i % w) as f32, (i / w) as f32) < 1.0).collect();
+        let candidates = garment_candidates(&img, &SegmentOptions::default()).unwrap();
+        let first = &candidates[0];
+        assert!(first.method.shadows_crossed && first.method.tolerance < SHADOW_TOLERANCE, "{:?}", first.method);
+        // The shadow's pixels next to the blob are not smooth and stay (a
+        // one-pixel rim); the mask with the whole shadow scores 0.62.
+        let iou = iou(&first.mask, &truth);
+        assert!(iou > 0.95, "IoU {iou}");
     }
 
     #[test]
