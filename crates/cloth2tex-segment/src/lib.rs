@@ -125,25 +125,20 @@ pub fn garment_mask(image: &RgbImage, opts: &SegmentOptions) -> Result<GrayImage
 /// template) can choose among them.
 pub fn garment_candidates(image: &RgbImage, opts: &SegmentOptions) -> Result<Vec<Candidate>, SegmentError> {
     let (w, h) = image.dimensions();
-    let mut out: Vec<Candidate> = Vec::new();
+    let mut kept: Vec<(Vec<bool>, Method)> = Vec::new();
     for (garment, method) in candidates_in(image, opts, 0)? {
-        let mask = GrayImage::from_fn(w, h, |x, y| Luma([if garment[(y * w + x) as usize] { 255 } else { 0 }]));
-        if !out.iter().any(|c| alike(&c.mask, &mask)) {
-            out.push(Candidate { mask, method });
+        if !kept.iter().any(|(k, _)| alike(k, &garment)) {
+            kept.push((garment, method));
         }
     }
-    Ok(out)
+    let image_of = |g: &[bool]| GrayImage::from_fn(w, h, |x, y| Luma([if g[(y * w + x) as usize] { 255 } else { 0 }]));
+    Ok(kept.into_iter().map(|(g, method)| Candidate { mask: image_of(&g), method }).collect())
 }
 
 /// Least IoU at which two candidates count as the same mask.
 const ALIKE_IOU: f32 = 0.995;
 
-fn alike(a: &GrayImage, b: &GrayImage) -> bool {
-    let on = |m: &GrayImage| m.as_raw().iter().map(|&v| v > 127).collect::<Vec<bool>>();
-    alike_masks(&on(a), &on(b))
-}
-
-fn alike_masks(a: &[bool], b: &[bool]) -> bool {
+fn alike(a: &[bool], b: &[bool]) -> bool {
     let (mut inter, mut union) = (0usize, 0usize);
     for (p, q) in a.iter().zip(b) {
         inter += usize::from(*p && *q);
@@ -177,7 +172,7 @@ fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<
             // (Where crossing shadows changes nothing, the mask is `low`'s.)
             let low_shadowless = segment(image, &low_background, Some(&bg.shadows(raw, &low_background)), opts)
                 .ok()
-                .filter(|m| !alike_masks(m, &low));
+                .filter(|m| !alike(m, &low));
             let low_shadow_kept = low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low));
             let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
             let high_background = high.matches_all(raw);
@@ -480,7 +475,8 @@ mod tests {
         assert!(candidates[0].method.shadows_crossed, "{:?}", candidates[0].method);
         assert!(candidates.iter().any(|c| !c.method.shadows_crossed), "{candidates:?}");
         for (i, a) in candidates.iter().enumerate() {
-            assert!(candidates[i + 1..].iter().all(|b| !alike(&a.mask, &b.mask)), "{i} repeats");
+            let on = |m: &GrayImage| m.as_raw().iter().map(|&v| v > 127).collect::<Vec<bool>>();
+            assert!(candidates[i + 1..].iter().all(|b| !alike(&on(&a.mask), &on(&b.mask))), "{i} repeats");
         }
         let method = Method { tolerance: 20, shadows_crossed: true, panels: 2 };
         assert_eq!(method.to_string(), "tolerance 20, shadows crossed, inside 2 frames");
