@@ -24,6 +24,7 @@ mod review;
 mod rotation;
 mod scaling;
 mod silhouette;
+mod silhouette_runs;
 
 /// Texture recovery pieces other crates build on (evaluation baselines,
 /// synthetic data): projecting photos into the UV texture, filling holes.

@@ -4,7 +4,7 @@
 //! runs it for both views.
 
 use cloth2tex_mesh::{Blendshape, Mesh, Panel, Template};
-use cloth2tex_raster::plain::raster_hard;
+use cloth2tex_raster::plain::raster_coverage;
 use cloth2tex_raster::{OrthoCamera, Projection};
 use glam::{Vec2, Vec3};
 use image::GrayImage;
@@ -13,18 +13,19 @@ use rayon::prelude::*;
 use crate::frame::{mask_box, WorkFrame};
 use crate::inputs::View;
 use crate::report::Event;
+use crate::silhouette_runs::{MaskRows, SilhouetteRuns};
 
 /// Intersection over union of the mesh's hard silhouette and `mask`.
 pub fn silhouette_iou(mesh: &Mesh, cam: &OrthoCamera, mask: &GrayImage) -> f32 {
     let pix: Vec<Vec3> = mesh.positions.iter().map(|p| cam.project(*p)).collect();
     let (w, h) = (mask.width() as usize, mask.height() as usize);
-    let (face, _) = raster_hard(&pix, &mesh.faces, h, w);
-    cloth2tex_metrics::iou(face.iter().map(|f| *f >= 0), mask.as_raw().iter().map(|m| *m > 127))
+    let covered = raster_coverage(&pix, &mesh.faces, h, w);
+    cloth2tex_metrics::iou(covered, mask.as_raw().iter().map(|m| *m > 127))
 }
 
 /// A camera for `view` with scale `s` (pixels per metre) that puts the
 /// world point `anchor` at pixel `at`.
-fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: Vec2, at: Vec2) -> OrthoCamera {
+pub(crate) fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: Vec2, at: Vec2) -> OrthoCamera {
     let (w, h) = (mask.width() as f32, mask.height() as f32);
     let sx = if view == Panel::Front { 1.0 } else { -1.0 };
     let centre = Vec2::new(anchor.x - sx * (at.x - 0.5 * w) / s, anchor.y + (at.y - 0.5 * h) / s);
@@ -33,7 +34,8 @@ fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: Vec2, at: Vec2) -> Orth
 
 /// Finds the scale and placement of `mesh` seen from `view` that maximise
 /// the silhouette IoU with `mask`: bounding boxes first, then a shrinking
-/// coordinate search. With landmarks (vertex, target pixel), the score also
+/// coordinate search, each camera scored on the silhouette drawn once
+/// with the first ([`SilhouetteRuns`]; the IoU returned is exact). With landmarks (vertex, target pixel), the score also
 /// penalises their mean distance (relative to the mask's size), which keeps
 /// garments whose outline is ambiguous (a hood, a cut-off hem) in place.
 /// Returns the camera and its IoU.
@@ -45,6 +47,10 @@ pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32,
     let s0 = ((x1 - x0) / size.x).min((y1 - y0) / size.y);
     let mut best = (s0, Vec2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1)));
     let diag = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    // The silhouette drawn once with the first camera scores every other.
+    let (drawn, pivot) = (camera(view, mask, s0, anchor, best.1), best.1);
+    let runs = SilhouetteRuns::new(&mesh.positions.iter().map(|p| drawn.project(*p)).collect::<Vec<_>>(), &mesh.faces);
+    let rows = MaskRows::new(mask);
     let score = |s: f32, at: Vec2| {
         let cam = camera(view, mask, s, anchor, at);
         let miss = if landmarks.is_empty() {
@@ -53,7 +59,7 @@ pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32,
             let total: f32 = landmarks.iter().map(|(v, p)| cam.project(mesh.positions[*v as usize]).truncate().distance(*p)).sum();
             total / landmarks.len() as f32 / diag
         };
-        silhouette_iou(mesh, &cam, mask) - miss
+        runs.iou(&rows, s / s0, pivot, at) - miss
     };
     let mut best_iou = score(best.0, best.1);
     for f in [0.8, 0.9, 1.1, 1.2, 1.3] {

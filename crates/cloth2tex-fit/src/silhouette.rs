@@ -33,26 +33,39 @@ pub struct Fitted {
 }
 
 /// The sharpness (pixels squared) from which the silhouette term is
-/// computed at half the working resolution, with a quarter of the sigma
-/// (the same blur): the first four fifths of the steps.
-const HALF_FROM_SIGMA: f32 = 1.0;
+/// computed at half the working resolution with a quarter of the sigma
+/// (the same blur), and from which at a quarter of it with a sixteenth:
+/// wide blurs need no fine pixels (docs/method.md).
+const COARSER_FROM_SIGMA: [f32; 2] = [1.0, 4.0];
 
-/// A view's mask as 0 / 1 per pixel, and at half its resolution (the mean
-/// of each 2 x 2 block) where both sides are even.
+/// A view's mask as 0 / 1 per pixel, and the coarser levels of
+/// [`COARSER_FROM_SIGMA`]: each the mean of 2 x 2 blocks of the one
+/// before (an odd side gains a half-empty last block).
 pub(crate) struct Masks {
-    full: Vec<f32>,
-    half: Option<Vec<f32>>,
+    /// Per level, the mask and its width and height.
+    levels: Vec<(Vec<f32>, (usize, usize))>,
 }
 
 impl Masks {
     pub(crate) fn new(mask: &GrayImage) -> Self {
         let full: Vec<f32> = mask.as_raw().iter().map(|&x| if x > 127 { 1.0 } else { 0.0 }).collect();
-        let (w, h) = (mask.width() as usize, mask.height() as usize);
-        let half = (h % 2 == 0 && w % 2 == 0).then(|| {
-            let at = |x: usize, y: usize| full[y * w + x];
-            (0..h / 2).flat_map(|y| (0..w / 2).map(move |x| (y, x))).map(|(y, x)| 0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1))).collect()
-        });
-        Masks { full, half }
+        let mut levels = vec![(full, (mask.width() as usize, mask.height() as usize))];
+        for _ in COARSER_FROM_SIGMA {
+            let (fine, (w, h)) = levels.last().expect("the full level");
+            let at = |x: usize, y: usize| if x < *w && y < *h { fine[y * w + x] } else { 0.0 };
+            let (cw, ch) = (w.div_ceil(2), h.div_ceil(2));
+            let coarse = (0..ch)
+                .flat_map(|y| (0..cw).map(move |x| (y, x)))
+                .map(|(y, x)| 0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1)))
+                .collect();
+            levels.push((coarse, (cw, ch)));
+        }
+        Masks { levels }
+    }
+
+    /// The level for `sigma`: how many times the resolution is halved.
+    fn level(sigma: f32) -> usize {
+        COARSER_FROM_SIGMA.iter().filter(|&&from| sigma >= from).count()
     }
 }
 
@@ -132,17 +145,20 @@ fn view_energy(view: &ViewTarget, masks: &Masks, faces: &[[u32; 3]], verts: &[Ve
     let camera = &view.camera;
     let size = camera.size();
     let pix: Vec<Vec3> = verts.iter().map(|&p| camera.project(p)).collect();
-    // Wide blurs at half the resolution, with a quarter of the sigma (the
-    // same blur): each face visits a quarter of the pixels (docs/method.md).
-    let halved: Vec<Vec3>;
-    let (pts, mask, (w, h), s, to_pix) = match &masks.half {
-        Some(half) if sigma >= HALF_FROM_SIGMA => {
-            halved = pix.iter().map(|p| Vec3::new(0.5 * p.x, 0.5 * p.y, p.z)).collect();
-            (&halved[..], half, (size.0 / 2, size.1 / 2), sigma / 4.0, 0.5)
-        }
-        _ => (&pix[..], &masks.full, size, sigma, 1.0),
+    // Wide blurs at a coarser resolution, with the sigma scaled alike (the
+    // same blur): each face visits a quarter of the pixels per level.
+    let level = Masks::level(sigma);
+    let (mask, (w, h)) = &masks.levels[level];
+    let (w, h) = (*w, *h);
+    let to_pix = 0.5f32.powi(level as i32);
+    let s = sigma * to_pix * to_pix;
+    let scaled: Vec<Vec3>;
+    let pts = if level == 0 {
+        &pix[..]
+    } else {
+        scaled = pix.iter().map(|p| Vec3::new(to_pix * p.x, to_pix * p.y, p.z)).collect();
+        &scaled[..]
     };
-    let (w, h) = (w as usize, h as usize);
     let alpha = soft_silhouette_forward(pts, faces, h, w, s);
     let (iou, dalpha) = iou_loss(&alpha, mask, weights.silhouette);
     let dsil = soft_silhouette_backward(pts, faces, h, w, s, &alpha, &dalpha);

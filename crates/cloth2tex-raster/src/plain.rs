@@ -11,5 +11,5 @@
 //! that no face covers.
 
 pub use crate::ops::kernels::{
-    interpolate_forward, raster_hard, raster_hard_bary, soft_silhouette_backward, soft_silhouette_forward, Bilinear, BACKGROUND,
+    interpolate_forward, raster_coverage, raster_hard, raster_hard_bary, soft_silhouette_backward, soft_silhouette_forward, Bilinear, BACKGROUND,
 };

@@ -13,7 +13,7 @@ mod soft_silhouette;
 mod texture;
 
 pub use interpolate::{interpolate_backward, interpolate_forward};
-pub use raster::{bary_backward, centre_span, raster_hard, raster_hard_bary, BACKGROUND};
+pub use raster::{bary_backward, centre_span, raster_coverage, raster_hard, raster_hard_bary, BACKGROUND};
 pub use soft_silhouette::{soft_cutoff, soft_silhouette_backward, soft_silhouette_forward};
 pub use texture::{texture_backward, texture_forward, Bilinear};
 

@@ -24,6 +24,41 @@ pub fn centre_span(lo: f32, hi: f32, n: usize) -> (i64, i64) {
     (ta + ((ta as f32) < a) as i64, (tb - ((tb as f32) > b) as i64).min(n as i64 - 1))
 }
 
+/// The first two barycentrics of a triangle as affine functions of the
+/// pixel centre, `w_k = e_k . (x, y, 1)` in coordinates relative to its
+/// first corner (no cancellation far from the origin).
+struct Edges {
+    e0: Vec3,
+    e1: Vec3,
+    /// Their change from one pixel to the next along a row.
+    step: (f32, f32),
+    /// The first corner.
+    a: Vec2,
+}
+
+impl Edges {
+    /// The edge functions of `(a, b, c)`; none for a degenerate triangle.
+    #[inline(always)]
+    fn new(a: Vec3, b: Vec3, c: Vec3) -> Option<Self> {
+        let (b_, c_) = ((b - a).truncate(), (c - a).truncate());
+        let area = cross(b_, c_);
+        if area.abs() < 1e-12 || !area.is_finite() {
+            return None;
+        }
+        let inv = 1.0 / area;
+        let e0 = Vec3::new(b_.y - c_.y, c_.x - b_.x, b_.x * c_.y - b_.y * c_.x) * inv;
+        let e1 = Vec3::new(c_.y, -c_.x, 0.0) * inv;
+        Some(Edges { e0, e1, step: (e0.x, e1.x), a: a.truncate() })
+    }
+
+    /// `(w0, w1)` at the centre of pixel `(x, y)`.
+    #[inline(always)]
+    fn at(&self, x: i64, y: i64) -> (f32, f32) {
+        let q = Vec3::new(x as f32 + 0.5 - self.a.x, y as f32 + 0.5 - self.a.y, 1.0);
+        (self.e0.dot(q), self.e1.dot(q))
+    }
+}
+
 /// Rows per band when work is split across threads by image rows.
 const BAND: usize = 16;
 
@@ -75,10 +110,7 @@ fn raster_scan<const BARY: bool>(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: 
             let (row0, rows) = (band * BAND, depth.len() / w);
             for &f in bin {
                 let [a, b, c] = faces[f as usize].map(|i| pix[i as usize]);
-                let area = cross((b - a).truncate(), (c - a).truncate());
-                if area.abs() < 1e-12 || !area.is_finite() {
-                    continue;
-                }
+                let Some(edges) = Edges::new(a, b, c) else { continue };
                 let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
                 let (x0, x1) = centre_span(lo.x, hi.x, w);
                 let (y0, y1) = centre_span(lo.y, hi.y, row0 + rows);
@@ -86,15 +118,8 @@ fn raster_scan<const BARY: bool>(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: 
                 if x0 > x1 || y0 > y1 {
                     continue;
                 }
-                // The barycentrics are affine in the pixel centre: w_k = e_k . (x, y, 1),
-                // with coordinates relative to corner a (no cancellation far from the origin).
-                let inv = 1.0 / area;
-                let (b_, c_) = ((b - a).truncate(), (c - a).truncate());
-                let e0 = Vec3::new(b_.y - c_.y, c_.x - b_.x, b_.x * c_.y - b_.y * c_.x) * inv;
-                let e1 = Vec3::new(c_.y, -c_.x, 0.0) * inv;
                 for y in y0..=y1 {
-                    let q0 = Vec3::new(x0 as f32 + 0.5 - a.x, y as f32 + 0.5 - a.y, 1.0);
-                    let (mut w0, mut w1) = (e0.dot(q0), e1.dot(q0));
+                    let (mut w0, mut w1) = edges.at(x0, y);
                     let row = &mut face[(y as usize - row0) * w..][..w];
                     let zrow = &mut depth[(y as usize - row0) * w..][..w];
                     for x in x0 as usize..=x1 as usize {
@@ -109,13 +134,46 @@ fn raster_scan<const BARY: bool>(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: 
                                 }
                             }
                         }
-                        w0 += e0.x;
-                        w1 += e1.x;
+                        w0 += edges.step.0;
+                        w1 += edges.step.1;
                     }
                 }
             }
         });
     (face, depth, bary)
+}
+
+/// Per pixel, whether any face covers it: the pixels [`raster_hard`] gives
+/// a face, found by the same edge functions without a depth test, in one
+/// thread (automatic scaling scores thousands of these, a view per thread).
+pub fn raster_coverage(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize) -> Vec<bool> {
+    let mut covered = vec![false; h * w];
+    if h == 0 || w == 0 {
+        return covered;
+    }
+    for t in faces {
+        let [a, b, c] = t.map(|i| pix[i as usize]);
+        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+        if !(lo.is_finite() && hi.is_finite()) || hi.y < 0.0 || lo.y > h as f32 {
+            continue;
+        }
+        let Some(edges) = Edges::new(a, b, c) else { continue };
+        let (x0, x1) = centre_span(lo.x, hi.x, w);
+        let (y0, y1) = centre_span(lo.y, hi.y, h);
+        if x0 > x1 || y0 > y1 {
+            continue;
+        }
+        for y in y0..=y1 {
+            let (mut w0, mut w1) = edges.at(x0, y);
+            let row = &mut covered[y as usize * w..][..w];
+            for x in x0 as usize..=x1 as usize {
+                row[x] |= w0 >= 0.0 && w1 >= 0.0 && 1.0 - w0 - w1 >= 0.0;
+                w0 += edges.step.0;
+                w1 += edges.step.1;
+            }
+        }
+    }
+    covered
 }
 
 /// Edge functions of pixel centre `q` in triangle `(a, b, c)` and their sum.

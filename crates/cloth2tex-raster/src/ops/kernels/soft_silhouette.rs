@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::parallel::par_scatter;
-use super::raster::{centre, centre_span, corners, cross, raster_hard};
+use super::raster::{centre, centre_span, corners, cross, raster_coverage};
 
 /// SoftRas probability that a face covers a pixel: `D = sigmoid(s * d^2 / sigma)`
 /// with `d` the distance to the triangle's border and `s` +1 inside, -1 outside.
@@ -196,8 +196,7 @@ fn for_near_pixels(tri: [Vec2; 3], sigma: f32, (h, w): (usize, usize), skip: &Sk
 /// coverage has saturated: every face within the cut-off is part of a
 /// closed surface around the pixel.
 pub fn saturated_interior(pix: &[Vec3], faces: &[[u32; 3]], h: usize, w: usize, radius: usize) -> Vec<bool> {
-    let (face, _) = raster_hard(pix, faces, h, w);
-    let covered: Vec<bool> = face.iter().map(|&f| f >= 0).collect();
+    let covered = raster_coverage(pix, faces, h, w);
     // Erode along rows, then along columns, with running counts of holes.
     let erode = |src: &[bool], n: usize, len: usize, at: &dyn Fn(usize, usize) -> usize| {
         let mut out = vec![false; src.len()];

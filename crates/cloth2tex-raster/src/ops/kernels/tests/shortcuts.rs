@@ -6,7 +6,8 @@
 //! gradient summed from per-thread accumulators equals a plain scatter;
 //! pixel spans found by integer rounding equal those of `ceil` / `floor`;
 //! the summed-area table that skips faces whose whole box is left out
-//! agrees with counting the box's pixels.
+//! agrees with counting the box's pixels; the coverage raster covers the
+//! pixels the z-buffer scan gives a face.
 
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{BuildOptions, Panel, Template};
@@ -29,6 +30,22 @@ fn scan_barycentrics_match_the_per_pixel_ones() {
         for (i, (a, b)) in scan_bary.iter().zip(&bary).enumerate() {
             assert!((a - b).abs() < 1e-5, "{panel:?}: barycentric {i}: {a} vs {b}");
         }
+    }
+}
+
+#[test]
+fn coverage_is_where_the_scan_finds_a_face() {
+    let t = Template::builtin("hoodie", &BuildOptions::default()).unwrap();
+    let (lo, hi) = t.mesh.bounds();
+    // Framed with a negative margin, the garment runs off every side.
+    for (panel, (w, h), margin) in [(Panel::Front, (101, 256), 0.06), (Panel::Back, (200, 77), -0.1)] {
+        let cam = OrthoCamera::framing(panel, lo, hi, w, h, margin);
+        let pix: Vec<Vec3> = t.mesh.positions.iter().map(|&p| cam.project(p)).collect();
+        let (face, _) = kernels::raster_hard(&pix, &t.mesh.faces, h as usize, w as usize);
+        let covered = kernels::raster_coverage(&pix, &t.mesh.faces, h as usize, w as usize);
+        let scanned: Vec<bool> = face.iter().map(|&f| f >= 0).collect();
+        assert_eq!(covered, scanned, "{panel:?}");
+        assert!(covered.iter().filter(|&&c| c).count() > (w * h / 5) as usize, "{panel:?}: the garment covers the image");
     }
 }
 
