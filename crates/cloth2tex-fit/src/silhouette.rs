@@ -36,7 +36,7 @@ pub struct Fitted {
 /// computed at half the working resolution with a quarter of the sigma
 /// (the same blur), and from which at a quarter of it with a sixteenth:
 /// wide blurs need no fine pixels (docs/method.md).
-const COARSER_FROM_SIGMA: [f32; 2] = [1.0, 4.0];
+const COARSER_FROM_SIGMA: [f32; 2] = [1.0, 6.0];
 
 /// A view's mask as 0 / 1 per pixel, and the coarser levels of
 /// [`COARSER_FROM_SIGMA`]: each the mean of 2 x 2 blocks of the one

@@ -114,6 +114,25 @@ impl Garment {
     /// `front_landmarks.json`, `back_landmarks.json`, `report.json` and
     /// `report.html`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
+        // The turntable (16 renders, 16 palettes) is written beside the rest.
+        let (turntable, files) = rayon::join(
+            || crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&self.fit.mesh, &self.fit.texture)),
+            || self.write_files(dir),
+        );
+        turntable?;
+        files?;
+        let glb = dir.join("garment.glb");
+        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
+        let path = dir.join("report.html");
+        std::fs::write(&path, crate::page::garment_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
+        // The report last: a folder with a report.json is a finished one.
+        let path = dir.join("report.json");
+        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
+        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
+    }
+
+    /// The files of [`Garment::write_into`] but the turntable and the reports.
+    fn write_files(&self, dir: &Path) -> Result<(), Error> {
         let fit = &self.fit;
         let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
             let path = dir.join(name);
@@ -128,7 +147,6 @@ impl Garment {
         let thumb = image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
         save(&|p| image::DynamicImage::ImageRgba8(thumb.clone()).to_rgb8().save(p), "overlay_thumb.jpg")?;
         save(&|p| crate::provenance::map(&fit.observed, &panels(&self.coarse)).save(p), "provenance.png")?;
-        crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&fit.mesh, &fit.texture))?;
         self.write_obj(dir, "garment")?;
         self.write_glb(&dir.join("garment.glb"), &png)?;
         for (i, view) in self.views.iter().enumerate() {
@@ -142,14 +160,7 @@ impl Garment {
         if self.inpainting.is_some() {
             save(&|p| self.coarse.save(p), "texture_coarse.png")?;
         }
-        let glb = dir.join("garment.glb");
-        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
-        let path = dir.join("report.html");
-        std::fs::write(&path, crate::page::garment_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
-        // The report last: a folder with a report.json is a finished one.
-        let path = dir.join("report.json");
-        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
-        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
+        Ok(())
     }
 
     /// Writes the textured garment as one binary glTF file (texture embedded).

@@ -6,8 +6,8 @@ use std::path::Path;
 use cloth2tex_mesh::{Mesh, Panel};
 use cloth2tex_raster::{render, Material, OrthoCamera, RenderOptions};
 use glam::{Quat, Vec3};
-use image::codecs::gif::{GifEncoder, Repeat};
-use image::{Delay, Frame, Rgba, RgbaImage};
+use image::{Rgba, RgbaImage};
+use rayon::prelude::*;
 
 use crate::Error;
 
@@ -17,8 +17,11 @@ pub const VIEWS: usize = 16;
 /// Side of each view (pixels).
 pub const SIDE: u32 = 256;
 
-/// Milliseconds each view shows.
-const FRAME_MS: u32 = 150;
+/// Hundredths of a second each view shows.
+const FRAME_CS: u16 = 15;
+
+/// The GIF quantiser's speed (1-30: higher is faster and coarser).
+const QUANTISER_SPEED: i32 = 10;
 
 /// The garment `mesh` with `texture`, shaded by a light at the camera,
 /// seen from `VIEWS` directions around the vertical axis (front first),
@@ -31,6 +34,7 @@ pub fn views(mesh: &Mesh, texture: &RgbaImage) -> Vec<RgbaImage> {
     let camera = OrthoCamera::framing(Panel::Front, box_lo, box_hi, SIDE, SIDE, 0.05);
     let opts = RenderOptions { material: Material::Texture(texture), shaded: true, supersample: 2 };
     (0..VIEWS)
+        .into_par_iter()
         .map(|i| {
             let turn = Quat::from_rotation_y(i as f32 / VIEWS as f32 * std::f32::consts::TAU);
             let turned = Mesh { positions: mesh.positions.iter().map(|&p| centre + turn * (p - centre)).collect(), ..mesh.clone() };
@@ -49,11 +53,27 @@ fn on_white(img: &RgbaImage) -> RgbaImage {
     })
 }
 
-/// Writes `views` as an endlessly looping animated GIF at `path`.
+/// Writes `views` as an endlessly looping animated GIF at `path` (each
+/// view quantised to its own palette, the views in parallel).
 pub fn write_gif(path: &Path, views: Vec<RgbaImage>) -> Result<(), Error> {
+    let Some(first) = views.first() else { return Ok(()) };
+    let size = |n: u32| u16::try_from(n).map_err(|_| Error::write(path, format!("a view of {n} pixels is too large for a GIF")));
+    let (w, h) = (size(first.width())?, size(first.height())?);
+    let frames: Vec<gif::Frame<'static>> = views
+        .into_par_iter()
+        .map(|view| {
+            let mut rgba = view.into_raw();
+            let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, QUANTISER_SPEED);
+            frame.delay = FRAME_CS;
+            frame.dispose = gif::DisposalMethod::Background;
+            frame
+        })
+        .collect();
     let file = std::fs::File::create(path).map_err(|e| Error::write(path, e))?;
-    let mut encoder = GifEncoder::new_with_speed(std::io::BufWriter::new(file), 10);
-    encoder.set_repeat(Repeat::Infinite).map_err(|e| Error::write(path, e))?;
-    let frames = views.into_iter().map(|v| Frame::from_parts(v, 0, 0, Delay::from_numer_denom_ms(FRAME_MS, 1)));
-    encoder.encode_frames(frames).map_err(|e| Error::write(path, e))
+    let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), w, h, &[]).map_err(|e| Error::write(path, e))?;
+    encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| Error::write(path, e))?;
+    frames.iter().try_for_each(|frame| encoder.write_frame(frame)).map_err(|e| Error::write(path, e))?;
+    // The trailer and the buffer's last bytes, with their errors (a drop would hide them).
+    let mut file = encoder.into_inner().map_err(|e| Error::write(path, e))?;
+    std::io::Write::flush(&mut file).map_err(|e| Error::write(path, e))
 }

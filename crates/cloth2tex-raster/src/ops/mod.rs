@@ -14,6 +14,8 @@ pub(crate) mod kernels;
 use burn::backend::tensor::{FloatTensor, IntTensor};
 use burn::backend::{backend_extension, Backend};
 
+// The wgpu backend runs its backward passes on the host too.
+#[cfg(feature = "wgpu")]
 pub(crate) use host::HostTensors;
 
 /// Rasterisation primitives. Positions are `[V, 3]` (pixel x, pixel y, depth);

@@ -14,7 +14,10 @@ mod texture;
 
 pub use interpolate::{interpolate_backward, interpolate_forward};
 pub use raster::{bary_backward, centre_span, raster_coverage, raster_hard, raster_hard_bary, BACKGROUND};
-pub use soft_silhouette::{soft_cutoff, soft_silhouette_backward, soft_silhouette_forward};
+pub use soft_silhouette::{soft_silhouette_backward, soft_silhouette_forward};
+// The soft silhouette's cut-off, shared with the GPU kernel.
+#[cfg(feature = "wgpu")]
+pub use soft_silhouette::soft_cutoff;
 pub use texture::{texture_backward, texture_forward, Bilinear};
 
 /// The exact silhouette, the reference of the GPU kernel's tests.
