@@ -1,13 +1,15 @@
 //! `cloth2tex batch`: `fit` over a manifest of photo pairs (CSV or JSONL),
 //! past failures, skipping items already done, sharded across machines.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex::staging::unwinding;
-use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo};
+use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template};
 use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -119,9 +121,29 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
     Ok(items)
 }
 
+/// The templates of a run, each built once (about a quarter of a second)
+/// and shared by every item that names it.
+#[derive(Default)]
+struct Templates(Mutex<HashMap<(Option<String>, Option<PathBuf>, Option<PathBuf>), Arc<Template>>>);
+
+impl Templates {
+    /// The template `item` names, built on first use.
+    fn of(&self, item: &Item) -> Result<Arc<Template>> {
+        let key = (item.category.clone(), item.template.clone(), item.template_landmarks.clone());
+        // An item's panic is its own failure: the templates built stay good.
+        let mut built = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(template) = built.get(&key) {
+            return Ok(template.clone());
+        }
+        let template = Arc::new(load_template(key.0.as_deref(), key.1.as_deref(), key.2.as_deref())?);
+        built.insert(key, template.clone());
+        Ok(template)
+    }
+}
+
 /// Fits one item into `out/<id>`; an item whose `report.json` exists is
 /// skipped, one that another run is fitting (its lock) is left to it.
-fn process(item: &Item, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
+fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
@@ -137,7 +159,7 @@ fn process(item: &Item, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
         return outcome("skipped", Some(iou), None, notes);
     }
     let result = unwinding(&dir, || -> Result<([f32; 2], Notes)> {
-        let template = load_template(item.category.as_deref(), item.template.as_deref(), item.template_landmarks.as_deref())?;
+        let template = templates.of(item)?;
         let d = FitConfig::default();
         let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
         let front = Photo::open(&item.front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref());
@@ -178,7 +200,8 @@ pub fn run(args: BatchArgs) -> Result<()> {
     let page = args.page.page();
     // The gallery covers every item of the folder, and follows the run.
     let gallery = std::sync::Mutex::new(Gallery::scan(&args.out));
-    let outcomes = run_queue(&items, args.jobs, |item| process(item, &args.out, &inpaint, &page), |o: &Outcome| {
+    let templates = Templates::default();
+    let outcomes = run_queue(&items, args.jobs, |item| process(item, &templates, &args.out, &inpaint, &page), |o: &Outcome| {
         bar.set_message(format!("{} {}", o.id, o.status));
         bar.inc(1);
         let mut g = gallery.lock().expect("no gallery update panicked");
