@@ -35,10 +35,11 @@ pub(crate) fn camera(view: Panel, mask: &GrayImage, s: f32, anchor: Vec2, at: Ve
 /// Finds the scale and placement of `mesh` seen from `view` that maximise
 /// the silhouette IoU with `mask`: bounding boxes first, then a shrinking
 /// coordinate search, each camera scored on the silhouette drawn once
-/// with the first ([`SilhouetteRuns`]; the IoU returned is exact). With landmarks (vertex, target pixel), the score also
-/// penalises their mean distance (relative to the mask's size), which keeps
-/// garments whose outline is ambiguous (a hood, a cut-off hem) in place.
-/// Returns the camera and its IoU.
+/// with the first ([`SilhouetteRuns`]; the IoU returned is exact). With
+/// landmarks (vertex, target pixel), the score also penalises their mean
+/// distance (relative to the mask's size), which keeps garments whose
+/// outline is ambiguous (a hood, a cut-off hem) in place. Returns the
+/// camera and its IoU.
 pub fn auto_scale(mesh: &Mesh, view: Panel, mask: &GrayImage, landmarks: &[(u32, Vec2)]) -> (OrthoCamera, f32) {
     let (lo, hi) = mesh.bounds();
     let (x0, y0, x1, y1) = mask_box(mask);

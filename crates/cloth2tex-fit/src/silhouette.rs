@@ -47,6 +47,7 @@ pub(crate) struct Masks {
 }
 
 impl Masks {
+    /// The levels of `mask` (garment > 127).
     pub(crate) fn new(mask: &GrayImage) -> Self {
         let full: Vec<f32> = mask.as_raw().iter().map(|&x| if x > 127 { 1.0 } else { 0.0 }).collect();
         let mut levels = vec![(full, (mask.width() as usize, mask.height() as usize))];
