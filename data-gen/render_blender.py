@@ -1,4 +1,5 @@
-"""Render a textured garment OBJ front and back with Blender, emission only.
+"""Render a textured garment OBJ front and back with Blender: emission only,
+or in a studio when cameras.json has `lights`.
 
 Run inside Blender (3.4 or later), headless:
 
@@ -7,8 +8,15 @@ Run inside Blender (3.4 or later), headless:
         --obj garment.obj --texture fine.png --cameras cameras.json \
         --out DIR [--samples 1]
 
-Writes DIR/front.png and DIR/back.png: RGBA, 8 bits, the texture shown unlit
-(the emitted colour is the texel value), alpha = silhouette.
+Writes DIR/front.png and DIR/back.png: RGBA, 8 bits, alpha = silhouette.
+Without `lights`, the texture is shown unlit (the emitted colour is the texel
+value). With `lights` (`cloth2tex_synthetic::look`: per view a key and a fill
+light, each {toward, strength, softness}, and an ambient level), the texture
+is the base colour of a diffuse (Lambert) material, smooth-shaded, lit by two
+sun lamps (strength pi * strength, so that a surface facing one receives
+`strength` of full white; angular diameter 2 atan(softness), for soft
+shadows) and a uniform white world of strength `ambient`, direct light only:
+the built-in renderer's `Shading::Studio`.
 
 The cameras reproduce the orthographic projection of `cloth2tex render`
 (OBJ coordinates, metres, y up):
@@ -105,6 +113,44 @@ def emission_material(texture_path):
     return material
 
 
+def diffuse_material(texture_path):
+    """A Lambert material whose base colour is the texture."""
+    material = emission_material(texture_path)
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    tex = next(n for n in nodes if n.type == "TEX_IMAGE")
+    output = next(n for n in nodes if n.type == "OUTPUT_MATERIAL")
+    nodes.remove(next(n for n in nodes if n.type == "EMISSION"))
+    diffuse = nodes.new("ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Roughness"].default_value = 0.0
+    links.new(tex.outputs["Color"], diffuse.inputs["Color"])
+    links.new(diffuse.outputs["BSDF"], output.inputs["Surface"])
+    return material
+
+
+def blender_vector(v):
+    """OBJ/cloth2tex (x, y, z) -> Blender (x, -z, y), as the importer maps points."""
+    return (v[0], -v[2], v[1])
+
+
+def set_lights(scene, lights):
+    """Replace the scene's lamps by one view's key and fill suns and set the ambient world."""
+    from mathutils import Vector
+    for obj in [o for o in scene.collection.objects if o.type == "LIGHT"]:
+        bpy.data.objects.remove(obj, do_unlink=True)
+    for name in ("key", "fill"):
+        light = lights[name]
+        data = bpy.data.lights.new(f"sun_{name}", type="SUN")
+        data.energy = math.pi * float(light["strength"])
+        data.angle = 2.0 * math.atan(float(light["softness"]))
+        obj = bpy.data.objects.new(f"sun_{name}", data)
+        scene.collection.objects.link(obj)
+        # A sun shines along its local -Z: point local +Z toward the light.
+        obj.rotation_euler = Vector(blender_vector(light["toward"])).to_track_quat("Z", "Y").to_euler()
+    background = scene.world.node_tree.nodes.get("Background")
+    background.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    background.inputs["Strength"].default_value = float(lights["ambient"])
+
+
 def configure_render(scene, width, height, samples):
     """Cycles CPU, emission only, no colour management changes, transparent film."""
     scene.render.engine = "CYCLES"
@@ -197,15 +243,20 @@ def main():
     clear_scene()
     scene = bpy.context.scene
     meshes = import_obj(args.obj)
-    material = emission_material(args.texture)
+    lights = cameras.get("lights")
+    material = diffuse_material(args.texture) if lights else emission_material(args.texture)
     for obj in meshes:
         obj.data.materials.clear()
         obj.data.materials.append(material)
+        for polygon in obj.data.polygons:
+            polygon.use_smooth = True
 
     os.makedirs(args.out, exist_ok=True)
     for view in ("front", "back"):
         cam = cameras[view]
         configure_render(scene, int(cam["width"]), int(cam["height"]), max(1, args.samples))
+        if lights:
+            set_lights(scene, lights[0 if view == "front" else 1])
         scene.camera = make_camera(scene, view, cam)
         scene.render.filepath = os.path.join(args.out, f"{view}.png")
         bpy.ops.render.render(write_still=True)

@@ -4,8 +4,9 @@
         [--family NAME|random] [--size N] [--meta meta.json] [--edges edges.png] \
         [--controlnet MODEL_DIR]
 
-The mask (grey PNG, 255 = texel used by a panel; front panel in the left half,
-back panel in the right half, as written by `cloth2tex render`) is analysed
+The mask (grey PNG, 255 = texel used by a panel; front panel in the left or
+top half, back panel in the right or bottom half, as written by `cloth2tex
+render`) is analysed
 (canny edges with OpenCV, distance transforms, panel frames) and a procedural
 pattern family fills the WHOLE square: panels and the space around them.
 

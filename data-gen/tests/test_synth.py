@@ -115,6 +115,27 @@ class SynthTest(unittest.TestCase):
         # Every pixel's nearest panel texel is inside the mask.
         self.assertTrue(self.mask.ravel()[layout.nearest].all())
 
+    def test_stacked_layout_finds_front_on_top(self):
+        # The same two panels, each squeezed into a half-height band: front
+        # on top, back below, as cloth2tex lays out short, wide garments.
+        stacked = np.zeros((SIZE, SIZE), np.uint8)
+        for band, panel in ((0, self.front), (1, self.back)):
+            half = panel[:, band * SIZE // 2:(band + 1) * SIZE // 2]
+            squeezed = cv2.resize(half.astype(np.uint8) * 255, (SIZE, SIZE // 2), interpolation=cv2.INTER_NEAREST)
+            stacked[band * SIZE // 2:(band + 1) * SIZE // 2] = squeezed
+        stacked[SIZE // 2 - 1:SIZE // 2 + 1] = 0
+        stacked = stacked > 127
+        layout, side = Layout(stacked), Layout(self.mask)
+        self.assertTrue(layout.stacked)
+        self.assertFalse(side.stacked)
+        self.assertTrue(layout.is_back[SIZE // 2:].all() and not layout.is_back[:SIZE // 2].any())
+        front, back = layout.panels["front"], layout.panels["back"]
+        self.assertLessEqual(front.y1, SIZE // 2)
+        self.assertGreaterEqual(back.y0, SIZE // 2)
+        self.assertTrue(layout.edge_classes()["collar"].any())
+        texture, _ = synthesise(stacked, "stripes", 3)
+        self.assertEqual(texture.shape, (SIZE, SIZE, 3))
+
     def test_cli_writes_png_and_meta_and_reports_skipped_controlnet(self):
         with tempfile.TemporaryDirectory() as tmp:
             tmp = Path(tmp)

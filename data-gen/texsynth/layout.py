@@ -1,8 +1,10 @@
 """Analysis of a UV layout mask: the geometry the pattern families follow.
 
 Conventions (those of cloth2tex): the texture is square; the FRONT panel lies
-in the left half, the BACK panel in the right half; image row 0 is the top of
-the garment (v = 1). Mask value 255 = texel used by a panel.
+in the left half and the BACK panel in the right half, or (for short, wide
+panels) the FRONT in the top half and the BACK in the bottom half: the empty
+centre line between them tells which. Image row 0 is the top of the garment
+(v = 1). Mask value 255 = texel used by a panel.
 
 Each half of the image gets a panel frame: local_x = x - (panel centre x) and
 local_y = y - (panel top), in pixels, defined for EVERY pixel of that half.
@@ -62,13 +64,14 @@ class Layout:
 
         # Panel frames, one per image half.
         half = n // 2
-        self.panels = {
-            "front": _panel_box("front", mask, 0, half),
-            "back": _panel_box("back", mask, half, n),
-        }
         ys, xs = np.mgrid[0:n, 0:n].astype(np.float32)
         self.x, self.y = xs, ys
-        self.is_back = xs >= half
+        self.stacked = is_stacked(mask)
+        self.is_back = (ys if self.stacked else xs) >= half
+        self.panels = {
+            "front": _panel_box("front", mask, ~self.is_back),
+            "back": _panel_box("back", mask, self.is_back),
+        }
         front, back = self.panels["front"], self.panels["back"]
         self.local_x = np.where(self.is_back, xs - back.cx, xs - front.cx).astype(np.float32)
         self.local_y = np.where(self.is_back, ys - back.y0, ys - front.y0).astype(np.float32)
@@ -237,15 +240,20 @@ def _runs(line):
     return list(zip(change[0::2].tolist(), change[1::2].tolist()))
 
 
-def _panel_box(name, mask, x_start, x_end):
-    """Bounding box of the mask pixels in columns [x_start, x_end); the half if empty."""
-    sub = mask[:, x_start:x_end]
-    ys, xs = np.nonzero(sub)
+def is_stacked(mask):
+    """True when the panels lie one above the other: the centre rows are
+    empty and the centre columns are not (else they lie side by side)."""
+    half = mask.shape[0] // 2
+    band = slice(max(half - 1, 0), half + 1)
+    return not mask[band, :].any() and bool(mask[:, band].any())
+
+
+def _panel_box(name, mask, region):
+    """Bounding box of the mask pixels inside the bool array `region`; the region's box if none."""
+    ys, xs = np.nonzero(mask & region)
     if ys.size == 0:
-        n = mask.shape[0]
-        return Panel(name, x_start, x_end, 0, n)
-    return Panel(name, x_start + int(xs.min()), x_start + int(xs.max()) + 1,
-                 int(ys.min()), int(ys.max()) + 1)
+        ys, xs = np.nonzero(region)
+    return Panel(name, int(xs.min()), int(xs.max()) + 1, int(ys.min()), int(ys.max()) + 1)
 
 
 def load_mask(path, size=None):

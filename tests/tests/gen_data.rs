@@ -57,9 +57,15 @@ fn gen_data_makes_a_complete_resumable_deterministic_set() {
     for line in &lines {
         assert_eq!(line["status"], "done");
         let sample = out_a.join(line["dir"].as_str().unwrap());
-        for f in ["fine.png", "coarse.png", "observed_mask.png", "uv_mask.png", "front.png", "back.png", "meta.json"] {
+        for f in ["fine.png", "coarse.png", "observed_mask.png", "uv_mask.png", "front.jpg", "back.jpg", "front_mask.png", "back_mask.png", "meta.json"] {
             assert!(sample.join(f).is_file(), "{}: missing {f}", sample.display());
         }
+        assert_eq!(line["look"], "studio", "{line}");
+        let quality = line["studio"]["jpeg_quality"].as_u64().unwrap();
+        assert!((70..=95).contains(&quality), "{line}");
+        // The photo is a JPEG of the render size.
+        let photo = image::open(sample.join("front.jpg")).unwrap().to_rgb8();
+        assert_eq!(photo.dimensions(), (512, 512));
         let coarse = image::open(sample.join("coarse.png")).unwrap();
         assert_eq!(coarse.width(), 256);
         assert!(line["phase1_iou"][0].as_f64().unwrap() > 0.85, "{line}");
@@ -70,11 +76,24 @@ fn gen_data_makes_a_complete_resumable_deterministic_set() {
     assert!(again.status.success());
     assert!(String::from_utf8_lossy(&again.stdout).contains("0 done, 2 skipped"), "{}", String::from_utf8_lossy(&again.stdout));
     assert_eq!(std::fs::read_to_string(out_a.join("manifest.jsonl")).unwrap(), manifest);
-    // The same seed makes the same texture in another folder.
+    // The same seed makes the same texture and photos in another folder,
+    // and `--look flat` the same texture with emission-only PNG renders.
     let out_b = dir.join("b");
     assert!(run(args(&out_b, "tshirt")).status.success());
-    let fine = |d: &std::path::Path| std::fs::read(d.join("tshirt/tshirt-test-00000/fine.png")).unwrap();
-    assert_eq!(fine(&out_a), fine(&out_b), "same seed, same texture");
+    let file = |d: &std::path::Path, f: &str| std::fs::read(d.join("tshirt/tshirt-test-00000").join(f)).unwrap();
+    assert_eq!(file(&out_a, "fine.png"), file(&out_b, "fine.png"), "same seed, same texture");
+    if renderer == "builtin" {
+        assert_eq!(file(&out_a, "front.jpg"), file(&out_b, "front.jpg"), "same seed, same photo");
+    }
+    let out_flat = dir.join("flat");
+    let mut flat = args(&out_flat, "tshirt");
+    flat.extend(["--look".to_string(), "flat".to_string()]);
+    assert!(run(flat).status.success());
+    assert_eq!(file(&out_a, "fine.png"), file(&out_flat, "fine.png"));
+    let sample = out_flat.join("tshirt/tshirt-test-00000");
+    assert!(sample.join("front.png").is_file() && !sample.join("front.jpg").exists());
+    let meta: serde_json::Value = serde_json::from_slice(&file(&out_flat, "meta.json")).unwrap();
+    assert_eq!((meta["look"].as_str(), meta["studio"].is_null()), (Some("flat"), true), "{meta}");
     // The set evaluates, and its report is a page too.
     let eval = dir.join("eval");
     let out = common::run(&["eval", "--data", out_a.to_str().unwrap(), "--out", eval.to_str().unwrap(), "--inpaint", "none,ns", "--methods", "phase1"]);
@@ -89,7 +108,9 @@ fn blender_agrees_with_the_builtin_renderer() {
     if !blender_available("blender_agrees_with_the_builtin_renderer") {
         return;
     }
-    let dir = tmp("check-renderers");
-    let out = xtask_run(&["check-renderers", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    for look in ["flat", "studio"] {
+        let dir = tmp(&format!("check-renderers-{look}"));
+        let out = xtask_run(&["check-renderers", "--out", dir.to_str().unwrap(), "--look", look]);
+        assert!(out.status.success(), "{look}: {}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    }
 }

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use cloth2tex_mesh::Panel;
-use cloth2tex_synthetic::{pattern_texture, Scene};
+use cloth2tex_synthetic::{pattern_texture, Scene, StudioLook};
 
+use crate::gen_data::Look;
 use crate::python::render_blender;
 
 /// Arguments of `cargo xtask check-renderers`.
@@ -21,23 +22,34 @@ pub struct CheckArgs {
     /// Seed of the variant and its texture.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Cycles samples per pixel (1-4096).
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=4096))]
-    samples: u32,
+    /// Cycles samples per pixel (1-4096; default 8 for `flat`, 64 for `studio`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    samples: Option<u32>,
+    /// The look to compare (`studio`: the variant's studio look, seeded too).
+    #[arg(long, value_enum, default_value_t = Look::Flat)]
+    look: Look,
 }
 
 /// Smallest silhouette IoU accepted.
 const MIN_IOU: f32 = 0.99;
-/// Largest mean absolute colour difference accepted (0-255, inside both silhouettes).
+/// Largest mean absolute colour difference accepted (0-255, inside both
+/// silhouettes): emission only.
 const MAX_DIFF: f32 = 3.0;
+/// The same for the studio look: the built-in renderer's shadow maps and
+/// unshadowed ambient light against Cycles' sampled suns and world.
+const MAX_DIFF_STUDIO: f32 = 6.0;
 
 /// Runs the check; fails when a view is out of tolerance.
 pub fn run(args: CheckArgs) -> Result<()> {
     let scene = Scene::new(&args.template, &[], Some(args.seed), 512)?;
+    let (scene, max_diff, samples) = match args.look {
+        Look::Flat => (scene, MAX_DIFF, args.samples.unwrap_or(8)),
+        Look::Studio => (scene.in_studio(&StudioLook::draw(args.seed)), MAX_DIFF_STUDIO, args.samples.unwrap_or(64)),
+    };
     std::fs::create_dir_all(args.out.join("blender")).with_context(|| format!("{}: cannot create", args.out.display()))?;
     let texture = pattern_texture(512, args.seed);
     scene.write_pair(&args.out, &texture)?;
-    render_blender(&args.out, &args.out.join("texture.png"), &args.out.join("blender"), args.samples)?;
+    render_blender(&args.out, &args.out.join("texture.png"), &args.out.join("blender"), samples)?;
     let mut bad = Vec::new();
     for panel in Panel::BOTH {
         let name = format!("{}.png", panel.name());
@@ -55,8 +67,8 @@ pub fn run(args: CheckArgs) -> Result<()> {
             }
         }
         let diff = (sum / n.max(1) as f64) as f32;
-        println!("{:<5} mask IoU {iou:.4} (>= {MIN_IOU}), mean colour difference {diff:.2}/255 (<= {MAX_DIFF})", panel.name());
-        if iou < MIN_IOU || diff > MAX_DIFF {
+        println!("{:<5} mask IoU {iou:.4} (>= {MIN_IOU}), mean colour difference {diff:.2}/255 (<= {max_diff})", panel.name());
+        if iou < MIN_IOU || diff > max_diff {
             bad.push(panel.name());
         }
     }

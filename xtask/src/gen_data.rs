@@ -11,11 +11,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use cloth2tex_fit::write_labelme;
-use cloth2tex_fit::{FitConfig, Fitter, View};
+use cloth2tex_fit::{FitConfig, Fitter, TextureSize, View};
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, Panel};
 use cloth2tex_queue::{run_queue, take_shard};
-use cloth2tex_synthetic::Scene;
+use cloth2tex_synthetic::look::as_photo;
+use cloth2tex_synthetic::{Scene, StudioLook};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
@@ -42,6 +43,10 @@ pub struct GenDataArgs {
     /// Renderer of the catalog images.
     #[arg(long, value_enum, default_value_t = Renderer::Blender)]
     renderer: Renderer,
+    /// Look of the catalog images: `studio` (lights, soft shadows,
+    /// wrinkles, camera jitter, JPEG) or `flat` (emission only, PNG).
+    #[arg(long, value_enum, default_value_t = Look::Studio)]
+    look: Look,
     /// This machine's part, `I/N` with 1 <= I <= N (samples I, I+N, ...).
     #[arg(long, value_parser = cloth2tex_queue::parse_shard)]
     shard: Option<(usize, usize)>,
@@ -88,6 +93,16 @@ pub enum Renderer {
     Builtin,
 }
 
+/// Look of the catalog images.
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Look {
+    /// Studio lights, wrinkles, camera jitter, JPEG (`cloth2tex_synthetic::look`).
+    Studio,
+    /// Emission only, the exact framing, PNG.
+    Flat,
+}
+
 /// One sample to make.
 struct Job {
     category: String,
@@ -116,6 +131,16 @@ fn sample_seed(seed: u64, split: Split, category: &str, index: usize) -> u64 {
 fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Result<(serde_json::Value, Timings)> {
     let mut t = Timings::default();
     let scene = Scene::new(&job.category, &[], Some(job.seed), 512)?;
+    let look = (args.look == Look::Studio).then(|| StudioLook::draw(job.seed));
+    let scene = match &look {
+        Some(l) => {
+            // An occluding pose replaces the sleeves' drawn weights; the variant stays the seed's.
+            let pose = l.occluding_pose(&scene.template.blendshapes);
+            let scene = if pose.is_empty() { scene } else { Scene::new(&job.category, &pose, Some(job.seed), 512)? };
+            scene.in_studio(l)
+        }
+        None => scene,
+    };
     scene.write_layout(dir, args.texture_size)?;
 
     let start = Instant::now();
@@ -139,8 +164,18 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
                 img.save(dir.join(format!("{}.png", panel.name())))?;
             }
         }
-        // Antialiased edges, as in real photos.
-        Renderer::Blender => render_blender(dir, &dir.join("fine.png"), dir, 8)?,
+        // Antialiased edges, as in real photos; shading needs more samples.
+        Renderer::Blender => render_blender(dir, &dir.join("fine.png"), dir, if look.is_some() { 32 } else { 8 })?,
+    }
+    let photo = |side: &str| dir.join(format!("{side}.{}", if look.is_some() { "jpg" } else { "png" }));
+    if let Some(l) = &look {
+        for side in ["front", "back"] {
+            let render = image::open(dir.join(format!("{side}.png"))).with_context(|| format!("{side}.png"))?.to_rgba8();
+            let (jpeg, mask) = as_photo(&render, l);
+            std::fs::write(photo(side), jpeg)?;
+            mask.save(dir.join(format!("{side}_mask.png")))?;
+            std::fs::remove_file(dir.join(format!("{side}.png")))?;
+        }
     }
     t.render = start.elapsed().as_secs_f64();
 
@@ -156,9 +191,10 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
         let noisy = exact.into_iter().map(|(l, p)| (l, (p + glam::Vec2::new(gauss(&mut rng), gauss(&mut rng)) * args.landmark_noise).clamp(glam::Vec2::ZERO, glam::Vec2::splat(512.0)))).collect();
         let noisy_path = dir.join(format!("{side}_landmarks_noisy.json"));
         write_labelme(&noisy_path, &noisy, &format!("{side}.png"), 512, 512)?;
-        views.push(View::load(&dir.join(format!("{side}.png")), None, Some(&noisy_path), &mut quiet)?);
+        let mask = look.is_some().then(|| dir.join(format!("{side}_mask.png")));
+        views.push(View::load(&photo(side), mask.as_deref(), Some(&noisy_path), &mut quiet)?);
     }
-    let config = FitConfig { steps: args.steps, texture_size: args.texture_size, optimizer: args.optimizer, ..Default::default() };
+    let config = FitConfig { steps: args.steps, texture_size: TextureSize::Fixed(args.texture_size), optimizer: args.optimizer, ..Default::default() };
     let fit = Fitter::new(config).fit(&scene.template, &views[0], &views[1], &mut |_| {})?;
     fit.texture.save(dir.join("coarse.png"))?;
     fit.observed.save(dir.join("observed_mask.png"))?;
@@ -171,6 +207,7 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
         "template": scene.pose.template, "shape": scene.pose.shape, "blendshapes": scene.pose.blendshapes,
         "texture": texture_meta,
         "renderer": if args.renderer == Renderer::Blender { "blender" } else { "builtin" },
+        "look": args.look, "studio": look,
         "landmark_noise_px": args.landmark_noise, "phase1_optimizer": args.optimizer, "phase1_steps": args.steps, "phase1_iou": fit.report.iou, "observed_fraction": fit.report.observed_fraction,
         "seconds": {"texture": t.texture, "render": t.render, "phase1": t.phase1},
     });
@@ -187,7 +224,7 @@ fn gauss(rng: &mut SplitMix64) -> f32 {
 /// Runs `cargo xtask gen-data`.
 pub fn run(args: GenDataArgs) -> Result<()> {
     // Numbers are checked before any work.
-    FitConfig { steps: args.steps, texture_size: args.texture_size, ..Default::default() }.check()?;
+    FitConfig { steps: args.steps, texture_size: TextureSize::Fixed(args.texture_size), ..Default::default() }.check()?;
     if !(args.landmark_noise.is_finite() && (0.0..=64.0).contains(&args.landmark_noise)) {
         anyhow::bail!("--landmark-noise is {}: it must lie in 0-64 pixels", args.landmark_noise);
     }

@@ -3,6 +3,7 @@
 
 mod check_renderers;
 mod gen_data;
+mod look_picture;
 mod python;
 
 use std::path::PathBuf;
@@ -30,6 +31,8 @@ enum Command {
     GenData(gen_data::GenDataArgs),
     /// Check that Blender and the built-in renderer agree on one textured variant.
     CheckRenderers(check_renderers::CheckArgs),
+    /// Picture the studio look's parts one by one (lights, wrinkles, jitter, JPEG).
+    LookPicture(look_picture::LookPictureArgs),
     /// Run the unit tests of the `data-gen/` Python scripts in their venv.
     TestDataGen,
 }
@@ -38,6 +41,7 @@ fn main() -> Result<()> {
     match Cli::parse().command {
         Command::GenData(args) => gen_data::run(args),
         Command::CheckRenderers(args) => check_renderers::run(args),
+        Command::LookPicture(args) => look_picture::run(args),
         Command::TestDataGen => python::unit_tests(),
         Command::ExportTemplates { out } => {
             for name in library::names() {

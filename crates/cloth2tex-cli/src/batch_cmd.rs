@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex::staging::unwinding;
-use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template};
+use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
 use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -161,7 +161,7 @@ fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, pa
     let result = unwinding(&dir, || -> Result<([f32; 2], Notes)> {
         let template = templates.of(item)?;
         let d = FitConfig::default();
-        let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.unwrap_or(d.texture_size), ..d };
+        let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.map_or(d.texture_size, TextureSize::Fixed), ..d };
         let front = Photo::open(&item.front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref());
         let back = Photo::open(&item.back).with_files(item.back_mask.as_deref(), item.back_landmarks.as_deref());
         let options = Options { fit, inpaint: inpaint.clone() };

@@ -4,12 +4,14 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex_eval::{score, tps_texture, Scores, TpsView};
 use cloth2tex_fit::View;
+use cloth2tex_inpaint::blend::WHOLE;
 use cloth2tex_inpaint::{inpaint, Method};
 use cloth2tex_synthetic::Scene;
 use image::{imageops, GrayImage, Rgba, RgbaImage};
@@ -37,6 +39,10 @@ pub struct EvalArgs {
     /// A Pix2PixHD model file (default: the shipped model, built in).
     #[arg(long, value_name = "FILE")]
     model: Option<PathBuf>,
+    /// Blend Pix2PixHD's output with this residual-mask band instead of the
+    /// model's: 0-256 (the paper's blend), or `whole` (every panel texel).
+    #[arg(long, value_parser = parse_band)]
+    band: Option<u32>,
     /// Also fit the real pairs of this catalog folder (laid out as
     /// `<category>/<id>/{front,back}.jpg` + masks + landmarks) and report their fit figures.
     #[arg(long)]
@@ -112,11 +118,15 @@ fn samples(data: &Path) -> Result<Vec<(PathBuf, serde_json::Value)>> {
     Ok(list.into_iter().map(|s| (s.dir, s.entry)).collect())
 }
 
-/// A view of a sample for the TPS baseline: photo, mask from alpha, the landmarks Phase I was given.
+/// A view of a sample for the TPS baseline: the photo (`SIDE.png` with
+/// the mask in its alpha, or the studio look's `SIDE.jpg` and
+/// `SIDE_mask.png`) and the landmarks Phase I was given.
 fn sample_view(dir: &Path, side: &str) -> Result<View> {
     let noisy = dir.join(format!("{side}_landmarks_noisy.json"));
     let lm = if noisy.is_file() { noisy } else { dir.join(format!("{side}_landmarks.json")) };
-    Ok(View::load(&dir.join(format!("{side}.png")), None, Some(&lm), &mut |_| {})?)
+    let jpeg = dir.join(format!("{side}.jpg"));
+    let (photo, mask) = if jpeg.is_file() { (jpeg, Some(dir.join(format!("{side}_mask.png")))) } else { (dir.join(format!("{side}.png")), None) };
+    Ok(View::load(&photo, mask.as_deref(), Some(&lm), &mut |_| {})?)
 }
 
 /// Recovered textures of one sample: method name -> (texture, observed mask, seconds).
@@ -160,10 +170,29 @@ fn grid(tiles: &[RgbaImage]) -> RgbaImage {
     out
 }
 
+/// A band: `whole` or a width of 0-256 texels.
+fn parse_band(s: &str) -> Result<u32, String> {
+    match s {
+        "whole" => Ok(WHOLE),
+        n => n.parse().ok().filter(|b| *b <= 256).ok_or_else(|| format!("`{s}`: a band is `whole` or 0-256 texels")),
+    }
+}
+
 /// Runs `cloth2tex eval`.
 pub fn run(args: EvalArgs) -> Result<()> {
     let list = samples(&args.data)?;
     let methods = args.inpaint.iter().map(|n| n.method(args.model.as_deref())).collect::<Result<Vec<_>>>()?;
+    let methods: Vec<Method> = methods
+        .into_iter()
+        .map(|m| match (m, args.band) {
+            (Method::Pix2PixHd(model), Some(band)) => {
+                let mut model = (*model).clone();
+                model.band = band;
+                Method::Pix2PixHd(Arc::new(model))
+            }
+            (m, _) => m,
+        })
+        .collect();
     let bar = ProgressBar::new(list.len() as u64)
         .with_style(ProgressStyle::with_template("{prefix:>8} [{bar:30}] {pos}/{len} {msg} ({eta})").expect("style").progress_chars("=> "))
         .with_prefix("eval");

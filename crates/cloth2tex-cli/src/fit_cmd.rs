@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use cloth2tex::staging::staged;
 use cloth2tex::{Event, FitConfig, Garment, Options, Photo, Template};
-use cloth2tex_fit::{Optimizer, TextureMethod};
+use cloth2tex_fit::{Optimizer, TextureMethod, TextureSize};
 use cloth2tex_mesh::BuildOptions;
 use cloth2tex_synthetic::{pattern_texture, Scene};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -53,9 +53,10 @@ pub struct FitArgs {
     /// Landmark JSON of --template.
     #[arg(long)]
     template_landmarks: Option<PathBuf>,
-    /// Side of the recovered texture (pixels, 16-4096).
-    #[arg(long, default_value_t = 512)]
-    texture_size: u32,
+    /// Side of the recovered texture: pixels (16-4096), or `auto`: enough
+    /// texels for every garment pixel of the photos (512-2048).
+    #[arg(long, default_value_t = TextureSize::Auto)]
+    texture_size: TextureSize,
     /// Silhouette-matching steps (0-20000).
     #[arg(long, default_value_t = FitConfig::default().steps)]
     steps: usize,

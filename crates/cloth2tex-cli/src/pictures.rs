@@ -4,7 +4,7 @@
 use cloth2tex_mesh::{topology, Mesh, Panel, Template};
 use std::collections::BTreeMap;
 
-use cloth2tex_raster::{draw, render, Material, OrthoCamera, Projection, RenderOptions};
+use cloth2tex_raster::{draw, render, Material, OrthoCamera, Projection, RenderOptions, Shading};
 use glam::Vec2;
 use image::{imageops, Rgba, RgbaImage};
 
@@ -54,7 +54,7 @@ pub fn uv_layout(t: &Template, size: u32) -> RgbaImage {
 pub fn preview(mesh: &Mesh, texture: &RgbaImage, size: u32) -> RgbaImage {
     let (lo, hi) = mesh.bounds();
     let mut out = RgbaImage::from_pixel(2 * size, size, Rgba([255, 255, 255, 255]));
-    let opts = RenderOptions { material: Material::Texture(texture), shaded: true, supersample: 3 };
+    let opts = RenderOptions { material: Material::Texture(texture), shading: Shading::Headlight, supersample: 3 };
     for (i, view) in Panel::BOTH.into_iter().enumerate() {
         let cam = OrthoCamera::framing(view, lo, hi, size, size, 0.05);
         imageops::overlay(&mut out, &render(mesh, &cam, &opts), i as i64 * size as i64, 0);

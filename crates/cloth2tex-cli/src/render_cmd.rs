@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 
-use cloth2tex_synthetic::Scene;
+use cloth2tex_synthetic::{Scene, StudioLook};
 
 use cloth2tex::staging::staged;
 
@@ -27,6 +27,11 @@ pub struct RenderArgs {
     /// Image side (pixels, 16-8192).
     #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=8192))]
     size: u32,
+    /// Render in the studio look drawn from this seed (lights with soft
+    /// shadows, wrinkles, camera jitter; the images stay PNG, the look is
+    /// added to `cameras.json`).
+    #[arg(long)]
+    studio: Option<u64>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -47,6 +52,10 @@ pub fn run(args: RenderArgs) -> Result<()> {
         .with_context(|| format!("{}: not a readable image", args.texture.display()))?
         .to_rgba8();
     let scene = Scene::new(&args.template, &args.blendshapes, args.random_pose, args.size)?;
+    let scene = match args.studio {
+        Some(seed) => scene.in_studio(&StudioLook::draw(seed)),
+        None => scene,
+    };
     staged(&args.out, |dir| scene.write_pair(dir, &tex))?;
     println!("rendered {} to {}", args.template, args.out.display());
     Ok(())

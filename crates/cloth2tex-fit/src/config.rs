@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::error::FitError;
+use crate::texture_size::TextureSize;
 
 /// Energy weights (the paper's): silhouette, landmarks, and ARAP / normal
 /// consistency cosine-decayed from their start to their end value.
@@ -42,8 +43,8 @@ pub struct FitConfig {
     /// Soft-silhouette sharpness at working resolution (pixels squared),
     /// annealed from the first value to the second.
     pub sigma: (f32, f32),
-    /// Side of the recovered UV texture (pixels).
-    pub texture_size: u32,
+    /// Side of the recovered UV texture: fixed, or chosen from the photos.
+    pub texture_size: TextureSize,
     /// Energy weights.
     pub weights: Weights,
     /// How the texture is recovered.
@@ -121,8 +122,10 @@ impl FitConfig {
                 return out("the number of texture steps", n.to_string(), format!("{STEPS:?}"));
             }
         }
-        if !TEXTURE_SIZES.contains(&self.texture_size) {
-            return out("the texture size", self.texture_size.to_string(), format!("{TEXTURE_SIZES:?}"));
+        if let TextureSize::Fixed(n) = self.texture_size {
+            if !TEXTURE_SIZES.contains(&n) {
+                return out("the texture size", n.to_string(), format!("{TEXTURE_SIZES:?} or auto"));
+            }
         }
         let (a, b) = self.sigma;
         if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0) {
@@ -144,7 +147,7 @@ impl Default for FitConfig {
             work_size: 256,
             steps: 150,
             sigma: (8.0, 0.2),
-            texture_size: 512,
+            texture_size: TextureSize::Auto,
             weights: Weights::default(),
             texture: TextureMethod::Bake,
             optimizer: Optimizer::Regional,

@@ -25,6 +25,7 @@ mod rotation;
 mod scaling;
 mod silhouette;
 mod silhouette_runs;
+mod texture_size;
 
 /// Texture recovery pieces other crates build on (evaluation baselines,
 /// synthetic data): projecting photos into the UV texture, filling holes.
@@ -45,7 +46,7 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use cloth2tex_mesh::{Mesh, Panel, Template};
-use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, UvRaster};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, Shading, UvRaster};
 use glam::Vec2;
 use image::{GrayImage, RgbaImage};
 
@@ -58,6 +59,7 @@ pub use inputs::{jpeg_is_whole, open_image, read_labelme, MaskSource, View, MAX_
 pub use mask_choice::{MAX_OUTLINE_SHARE, SWITCH_MARGIN};
 pub use report::{Event, Fit, Report, StageReport};
 pub use review::Review;
+pub use texture_size::{auto_texture_size, TextureSize, AUTO_MAX, AUTO_MIN, AUTO_STEP};
 
 use frame::WorkFrame;
 use scaling::{planned_candidates, scale_in_frames, Scaled};
@@ -115,11 +117,12 @@ impl Fitter {
         });
 
         // 3. Texture recovery.
-        let (texture, observed, observed_fraction) = recover_texture(&mesh, views, &cameras, cfg, &mut log);
+        let texture_size = cfg.texture_size.resolve(template, [&views[0].mask, &views[1].mask]);
+        let (texture, observed, observed_fraction) = recover_texture(&mesh, views, &cameras, cfg, texture_size, &mut log);
 
         // Renders and figures.
         let t0 = Instant::now();
-        let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
+        let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
         let renders: [RgbaImage; 2] = std::array::from_fn(|i| render(&mesh, &cameras[i], &opts));
         let iou: [f32; 2] = std::array::from_fn(|i| alpha_iou(&renders[i], &views[i].mask));
         let photometric_error: [f32; 2] = std::array::from_fn(|i| photometric_error(&renders[i], views[i]));
@@ -143,6 +146,7 @@ impl Fitter {
             photometric_error,
             stages,
             observed_fraction,
+            texture_size,
             losses,
             config: cfg.clone(),
             warnings,
@@ -268,13 +272,14 @@ fn match_silhouettes(template: &Template, targets: &[ViewTarget], cfg: &FitConfi
 }
 
 /// Stage 3, texture recovery: both photos baked into the fitted `mesh`'s UV
-/// texture, then optimised where the configuration says so. Returns the
+/// texture of `size` texels a side, then optimised where the configuration
+/// says so. Returns the
 /// texture, its observed texels and their share of the panels' texels.
-fn recover_texture(mesh: &Mesh, views: [&View; 2], cameras: &[OrthoCamera; 2], cfg: &FitConfig, log: &mut Log) -> (RgbaImage, GrayImage, f32) {
+fn recover_texture(mesh: &Mesh, views: [&View; 2], cameras: &[OrthoCamera; 2], cfg: &FitConfig, size: u32, log: &mut Log) -> (RgbaImage, GrayImage, f32) {
     let t0 = Instant::now();
     (log.events)(Event::Stage("texture", 1));
     let photos: Vec<bake::Photo> = (0..2).map(|i| bake::Photo { camera: cameras[i], image: &views[i].image, mask: &views[i].mask }).collect();
-    let uv = UvRaster::new(mesh, cfg.texture_size);
+    let uv = UvRaster::new(mesh, size);
     let (baked, observed) = bake::bake(mesh, &photos, &uv);
     (log.events)(Event::Step(0, 0.0));
     let used = uv.used();

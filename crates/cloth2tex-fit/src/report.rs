@@ -59,6 +59,8 @@ pub struct Report {
     pub photometric_error: [f32; 2],
     /// Share of the UV panels' texels observed (see [`Fit::observed`]).
     pub observed_fraction: f32,
+    /// Side of the recovered texture (texels), as `config.texture_size` resolved.
+    pub texture_size: u32,
     /// Silhouette loss per step.
     pub losses: Vec<f32>,
     /// The configuration used.

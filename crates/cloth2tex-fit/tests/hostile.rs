@@ -84,11 +84,11 @@ fn an_exif_orientation_is_applied_and_said() {
 
 #[test]
 fn out_of_range_settings_are_refused() {
-    use cloth2tex_fit::{FitConfig, TextureMethod};
+    use cloth2tex_fit::{FitConfig, TextureMethod, TextureSize};
     assert!(FitConfig::default().check().is_ok());
     let bad = [
         FitConfig { steps: 99_999_999_999, ..FitConfig::default() },
-        FitConfig { texture_size: 100_000, ..FitConfig::default() },
+        FitConfig { texture_size: TextureSize::Fixed(100_000), ..FitConfig::default() },
         FitConfig { work_size: 4, ..FitConfig::default() },
         FitConfig { texture: TextureMethod::Optimize(1 << 40), ..FitConfig::default() },
         FitConfig { sigma: (f32::NAN, 0.2), ..FitConfig::default() },

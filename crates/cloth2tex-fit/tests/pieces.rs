@@ -95,13 +95,13 @@ fn inputs_are_checked_with_clear_messages() {
 #[test]
 fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
     use cloth2tex_fit::texture::{bake, Photo, UvRaster};
-    use cloth2tex_raster::{render, Material, RenderOptions};
+    use cloth2tex_raster::{render, Material, RenderOptions, Shading};
     let t = Template::builtin("sweatshirt", &BuildOptions::default()).unwrap();
     let (lo, hi) = t.mesh.bounds();
     let known = cloth2tex_raster::draw::checker_texture(256, 16);
     let front = OrthoCamera::framing(Panel::Front, lo, hi, 384, 384, 0.05);
     let cameras = [front, front.flipped()];
-    let opts = RenderOptions { material: Material::Texture(&known), shaded: false, supersample: 3 };
+    let opts = RenderOptions { material: Material::Texture(&known), shading: Shading::Emission, supersample: 3 };
     let shots: Vec<(RgbImage, GrayImage)> = cameras
         .iter()
         .map(|cam| {
@@ -133,11 +133,11 @@ fn baking_leaves_edge_on_texels_out_of_the_observed_mask() {
 /// Front and back views (256 x 256 PNGs in a fresh folder `name`) of
 /// `mesh` with a checker texture.
 fn rendered_views(mesh: &cloth2tex_mesh::Mesh, name: &str) -> Vec<View> {
-    use cloth2tex_raster::{render, Material, RenderOptions};
+    use cloth2tex_raster::{render, Material, RenderOptions, Shading};
     let (lo, hi) = mesh.bounds();
     let front = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.06);
     let (dir, texture) = (tmp(name), cloth2tex_raster::draw::checker_texture(64, 4));
-    let opts = RenderOptions { material: Material::Texture(&texture), shaded: false, supersample: 2 };
+    let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
     [(front, "front"), (front.flipped(), "back")]
         .iter()
         .map(|(cam, name)| {
@@ -150,10 +150,10 @@ fn rendered_views(mesh: &cloth2tex_mesh::Mesh, name: &str) -> Vec<View> {
 
 #[test]
 fn automatic_scaling_recovers_a_sleeve_pose() {
-    use cloth2tex_fit::{FitConfig, Fitter};
+    use cloth2tex_fit::{FitConfig, Fitter, TextureSize};
     let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
     let views = rendered_views(&t.posed(&[("sleeve_lower".to_string(), 0.75)]).unwrap(), "pose");
-    let fitter = Fitter::new(FitConfig { steps: 1, texture_size: 64, ..FitConfig::default() });
+    let fitter = Fitter::new(FitConfig { steps: 1, texture_size: TextureSize::Fixed(64), ..FitConfig::default() });
     let report = fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap().report;
     let pose = &report.pose;
     assert!(pose.get("sleeve_lower").is_some_and(|w| (0.5..=1.0).contains(w)), "pose {pose:?}");
@@ -194,12 +194,12 @@ fn the_template_undoes_a_shadow_pass_only_where_it_took_part_of_the_garment() {
 
 #[test]
 fn fitting_twice_gives_the_same_floats() {
-    use cloth2tex_fit::{FitConfig, Fitter};
+    use cloth2tex_fit::{FitConfig, Fitter, TextureSize};
     // A skirt with its hem flared: the fit has something to move.
     let t = Template::builtin("skirt", &BuildOptions { vertices: 1500, ..Default::default() }).unwrap();
     let target = t.mesh.positions.iter().map(|p| Vec3::new(p.x * (1.2 - 0.4 * p.y), p.y, p.z)).collect();
     let views = rendered_views(&cloth2tex_mesh::Mesh { positions: target, ..t.mesh.clone() }, "twice");
-    let fitter = Fitter::new(FitConfig { steps: 12, texture_size: 64, ..FitConfig::default() });
+    let fitter = Fitter::new(FitConfig { steps: 12, texture_size: TextureSize::Fixed(64), ..FitConfig::default() });
     let [a, b] = [0, 1].map(|_| fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap());
     assert!(a.mesh.positions.iter().zip(&t.mesh.positions).any(|(p, q)| p.distance(*q) > 1e-3), "the fit moved the mesh");
     assert!(a.mesh.positions == b.mesh.positions, "fitted vertex positions differ between two runs");

@@ -10,9 +10,16 @@
 use cloth2tex_segment::morphology::dilate;
 use image::{GrayImage, Luma, Rgba, RgbaImage};
 
+/// The band that makes the network's output replace every panel texel,
+/// observed ones included, without the bilateral filter: the network then
+/// also corrects what Phase I got wrong where it saw (light baked into the
+/// texture, smears along the seams). The other bands are the paper's blend.
+pub const WHOLE: u32 = 1 << 16;
+
 /// Widths (texels) of the band around holes tried when a model is
-/// trained; the one that validates best is stored with the model.
-pub const BANDS: [u32; 4] = [0, 1, 2, 4];
+/// trained, and [`WHOLE`]; the one that validates best is stored with the
+/// model.
+pub const BANDS: [u32; 5] = [0, 1, 2, 4, WHOLE];
 
 /// Spatial standard deviation of the bilateral filter (texels); its window is 2 sigma.
 const SPATIAL_SIGMA: f32 = 1.0;
@@ -37,6 +44,21 @@ pub fn residual_mask(observed: &GrayImage, panels: &GrayImage, band: u32) -> Gra
     let grown = dilate(&holes, w, h, band);
     let m: Vec<bool> = inside.iter().zip(&grown).map(|(&i, &g)| i && g).collect();
     to_mask(&m, w, h)
+}
+
+/// The network's `output` put into `coarse`: on every panel texel for
+/// [`WHOLE`], else by [`blend`] into the residual mask of `band`.
+pub fn apply(coarse: &RgbaImage, output: &RgbaImage, observed: &GrayImage, panels: &GrayImage, band: u32) -> RgbaImage {
+    if band != WHOLE {
+        return blend(coarse, output, &residual_mask(observed, panels, band), panels);
+    }
+    let mut out = coarse.clone();
+    for ((p, o), m) in out.pixels_mut().zip(output.pixels()).zip(panels.pixels()) {
+        if m[0] > 127 {
+            *p = Rgba([o[0], o[1], o[2], p[3]]);
+        }
+    }
+    out
 }
 
 /// `coarse` with the texels of `mask` taken from `output`, then the

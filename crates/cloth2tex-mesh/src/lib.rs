@@ -16,6 +16,7 @@ pub mod topology;
 pub mod spec;
 pub mod template;
 pub mod triangulate;
+pub mod uv_layout;
 
 pub use blendshapes::Blendshape;
 pub use graph::DeformationGraph;

@@ -14,6 +14,7 @@ use crate::mesh::{Mesh, Panel};
 use crate::outline::{self, PanelOutline};
 use crate::spec::{param, Shape, TemplateSpec};
 use crate::triangulate::{triangulate, PanelMesh};
+use crate::uv_layout::UvLayout;
 use crate::Error;
 
 /// Default vertex budget of a generated template.
@@ -178,9 +179,7 @@ fn sew(panels: &[PanelMesh; 2], shape: &Shape) -> Result<Sewn, Error> {
         (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
         |(lo, hi), q| (lo.min(*q), hi.max(*q)),
     );
-    let margin = 0.03;
-    let scale = ((0.5 - 2.0 * margin) / (hi.x - lo.x)).min((1.0 - 2.0 * margin) / (hi.y - lo.y));
-    let centre = (lo + hi) * 0.5;
+    let layout = UvLayout::fit(lo, hi);
 
     let mut mesh = Mesh::default();
     let mut face_panels = Vec::new();
@@ -192,9 +191,7 @@ fn sew(panels: &[PanelMesh; 2], shape: &Shape) -> Result<Sewn, Error> {
         let uv_base = mesh.uvs.len() as u32;
         let mut global = Vec::with_capacity(pm.points.len());
         for (i, q) in pm.points.iter().enumerate() {
-            let d = *q - centre;
-            let u_tex = if *panel == Panel::Front { 0.25 + d.x * scale } else { 0.75 - d.x * scale };
-            mesh.uvs.push(Vec2::new(u_tex, 0.5 + d.y * scale));
+            mesh.uvs.push(layout.uv(*panel, *q));
             let key = pm.keys[i].filter(|_| pm.on_seam[i]);
             let existing = key.and_then(|k| seam_vertex.get(&k).copied());
             let v = match existing {

@@ -49,9 +49,10 @@ fn meshes_are_manifold_oriented_and_well_shaped() {
         assert_eq!(q.non_manifold_edges, 0, "{}", t.name);
         assert_eq!(q.inconsistent_edges, 0, "{}", t.name);
         assert_eq!(q.degenerate_faces, 0, "{}", t.name);
-        // Measured 20.4..26.8 degrees in 3D and 23..28 in UV over all templates.
+        // Measured 20.4..26.8 degrees in 3D over all templates, and 15.4..25.4
+        // in UV: the UV layout scales u and v by up to 2x apart (uv_layout.rs).
         assert!(q.min_angle_deg > 18.0, "{}: min angle {}", t.name, q.min_angle_deg);
-        assert!(q.min_uv_angle_deg > 20.0, "{}: min UV angle {}", t.name, q.min_uv_angle_deg);
+        assert!(q.min_uv_angle_deg > 14.0, "{}: min UV angle {}", t.name, q.min_uv_angle_deg);
         assert!(q.edge_ratio < 6.0, "{}: edge ratio {}", t.name, q.edge_ratio);
         assert!(t.mesh.signed_volume() > 0.0, "{}: faces point inward", t.name);
         // Front faces look at the front camera, back faces at the back camera.
@@ -66,13 +67,22 @@ fn meshes_are_manifold_oriented_and_well_shaped() {
 }
 
 #[test]
-fn uv_has_two_non_overlapping_islands_side_by_side() {
+fn uv_has_two_non_overlapping_islands_in_two_halves() {
     for t in all() {
         let (island, count) = topology::uv_islands(&t.mesh);
         assert_eq!(count, 2, "{}", t.name);
+        // No triangle crosses the centre line between the two halves.
+        let clear_of = |axis: usize| {
+            (0..t.mesh.face_count()).all(|f| {
+                let c = t.mesh.uv_triangle(f).map(|q| q[axis] - 0.5);
+                c.iter().all(|&d| d > 0.0) || c.iter().all(|&d| d < 0.0)
+            })
+        };
+        let stacked = clear_of(1);
+        assert!(stacked != clear_of(0), "{}: exactly one centre line is clear", t.name);
         for f in 0..t.mesh.face_count() {
             let centre = t.mesh.uv_triangle(f).iter().sum::<glam::Vec2>() / 3.0;
-            let expect_front = centre.x < 0.5;
+            let expect_front = if stacked { centre.y > 0.5 } else { centre.x < 0.5 };
             assert_eq!(t.face_panels[f] == Panel::Front, expect_front, "{}: face {f} on the wrong side", t.name);
             assert_eq!(island[f] == island[0], t.face_panels[f] == t.face_panels[0], "{}", t.name);
         }
@@ -91,6 +101,18 @@ fn uv_has_two_non_overlapping_islands_side_by_side() {
         };
         let (f, b) = (ratio(Panel::Front), ratio(Panel::Back));
         assert!((f / b - 1.0).abs() < 1e-3, "{}: panel scales {f} vs {b}", t.name);
+    }
+}
+
+#[test]
+fn uv_panels_cover_most_of_the_square() {
+    for t in all() {
+        // The islands do not overlap (checked above), so their area is their cover.
+        let covered: f32 = (0..t.mesh.face_count()).map(|f| {
+            let [a, b, c] = t.mesh.uv_triangle(f);
+            0.5 * (b - a).perp_dot(c - a).abs()
+        }).sum();
+        assert!(covered >= 0.55, "{}: the panels cover {:.1}% of the texture square", t.name, 100.0 * covered);
     }
 }
 

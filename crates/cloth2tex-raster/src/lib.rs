@@ -12,9 +12,11 @@ pub mod draw;
 pub mod ops;
 pub mod plain;
 pub mod render;
+pub mod studio;
 pub mod uv;
 
 pub use api::{faces_tensor, interpolate, rasterize, soft_silhouette, texture, Raster};
 pub use camera::{OrthoCamera, PerspectiveCamera, Projection};
-pub use render::{render, Material, RenderOptions};
+pub use render::{render, Material, RenderOptions, Shading};
+pub use studio::{Light, StudioLights};
 pub use uv::UvRaster;

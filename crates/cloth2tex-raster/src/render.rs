@@ -7,6 +7,7 @@ use image::{Rgba, RgbaImage};
 
 use crate::camera::Projection;
 use crate::ops::kernels::{raster_hard_bary, Bilinear, BACKGROUND};
+use crate::studio::{irradiance, linear_to_srgb, srgb_to_linear, ShadowMap, StudioLights};
 
 /// Surface colour of a render.
 #[derive(Clone, Copy, Debug)]
@@ -17,20 +18,32 @@ pub enum Material<'a> {
     Colour([f32; 3]),
 }
 
+/// How a render is lit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shading {
+    /// Emission only: the material's colour as it is.
+    Emission,
+    /// A light at the camera: the colour times 0.3 + 0.7 |cos| of the
+    /// normal's angle to the view (pictures and turntables).
+    Headlight,
+    /// Diffuse shading by studio lights with soft shadows, in linear light.
+    Studio(StudioLights),
+}
+
 /// How to render.
 #[derive(Clone, Copy, Debug)]
 pub struct RenderOptions<'a> {
     /// Surface colour.
     pub material: Material<'a>,
-    /// Emission only (false) or a headlight that shades by the normal (true).
-    pub shaded: bool,
+    /// The light.
+    pub shading: Shading,
     /// Samples per pixel along each axis (antialiasing).
     pub supersample: u32,
 }
 
 impl Default for RenderOptions<'_> {
     fn default() -> Self {
-        RenderOptions { material: Material::Colour([0.8, 0.8, 0.8]), shaded: false, supersample: 3 }
+        RenderOptions { material: Material::Colour([0.8, 0.8, 0.8]), shading: Shading::Emission, supersample: 3 }
     }
 }
 
@@ -59,7 +72,11 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
         })
         .collect();
     let (face_ids, bary) = raster_hard_bary(&projected, &mesh.faces, h, w);
-    let normals = opts.shaded.then(|| mesh.vertex_normals());
+    let normals = (opts.shading != Shading::Emission).then(|| mesh.vertex_normals());
+    let maps = match opts.shading {
+        Shading::Studio(l) => Some([l.key.toward, l.fill.toward].map(|d| ShadowMap::new(mesh, d))),
+        _ => None,
+    };
     let toward = cam.toward_camera();
     let shade = |i: usize| -> Vec3 {
         let f = face_ids[i] as usize;
@@ -71,12 +88,17 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
                 sample_texture(tex, uv)
             }
         };
-        match &normals {
-            None => colour,
-            Some(n) => {
-                let nrm: Vec3 = mesh.faces[f].iter().zip(bary).map(|(&v, b)| n[v as usize] * b).sum();
-                colour * (0.3 + 0.7 * nrm.normalize_or_zero().dot(toward).abs())
+        let Some(n) = &normals else { return colour };
+        let nrm = mesh.faces[f].iter().zip(bary).map(|(&v, b)| n[v as usize] * b).sum::<Vec3>().normalize_or_zero();
+        match (opts.shading, &maps) {
+            (Shading::Studio(lights), Some(maps)) => {
+                // Two-sided cloth: the side the camera sees is the one lit.
+                let facing = if nrm.dot(toward) < 0.0 { -nrm } else { nrm };
+                let p: Vec3 = mesh.faces[f].iter().zip(bary).map(|(&v, b)| mesh.positions[v as usize] * b).sum();
+                let e = irradiance(&lights, maps, p, facing);
+                colour.to_array().map(|c| linear_to_srgb(srgb_to_linear(c) * e)).into()
             }
+            _ => colour * (0.3 + 0.7 * nrm.dot(toward).abs()),
         }
     };
     let mut out = RgbaImage::new(cw, ch);

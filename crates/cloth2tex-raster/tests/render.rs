@@ -2,7 +2,7 @@
 
 use cloth2tex_mesh::{Mesh, Panel};
 use cloth2tex_raster::render::sample_texture;
-use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, Shading};
 use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
 
@@ -53,7 +53,7 @@ fn the_nearer_face_wins_in_each_view() {
     mesh.face_uvs = vec![[0, 0, 0], [1, 1, 1]];
     let mut tex = RgbaImage::from_pixel(2, 1, Rgba([255, 0, 0, 255]));
     tex.put_pixel(1, 0, Rgba([0, 0, 255, 255]));
-    let opts = RenderOptions { material: Material::Texture(&tex), shaded: false, supersample: 1 };
+    let opts = RenderOptions { material: Material::Texture(&tex), shading: Shading::Emission, supersample: 1 };
     let centre = |view| *render(&mesh, &camera(view), &opts).get_pixel(50, 45);
     assert_eq!(centre(Panel::Front), Rgba([255, 0, 0, 255]), "front camera sees z = +0.1");
     assert_eq!(centre(Panel::Back), Rgba([0, 0, 255, 255]), "back camera sees z = -0.1");

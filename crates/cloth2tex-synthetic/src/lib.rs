@@ -7,6 +7,7 @@
 //! marketplace-style composites of real photos ([`marketplace`]).
 
 mod error;
+pub mod look;
 pub mod marketplace;
 mod pattern;
 
@@ -16,11 +17,13 @@ use std::path::Path;
 use cloth2tex_mesh::labelme::write_labelme;
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::{library, BuildOptions, Mesh, Panel, Template};
-use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, UvRaster};
+use cloth2tex_raster::{render, Material, OrthoCamera, Projection, RenderOptions, Shading, StudioLights, UvRaster};
 use image::RgbaImage;
 use serde::Serialize;
 
 pub use error::SyntheticError;
+pub use look::StudioLook;
+use look::{jittered, wrinkled};
 pub use pattern::pattern_texture;
 
 /// How a template was posed.
@@ -64,13 +67,17 @@ fn draw_shape(spec: &cloth2tex_mesh::spec::TemplateSpec, seed: u64) -> Result<(B
 struct Cameras<'a> {
     front: OrthoCamera,
     back: OrthoCamera,
+    /// Each view's studio lights (world frame), when the scene has them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lights: Option<[StudioLights; 2]>,
     #[serde(flatten)]
     pose: &'a Pose,
 }
 
 /// A posed template variant and the cameras that frame it.
 pub struct Scene {
-    /// The variant at rest (its UV layout is the one the texture lives on).
+    /// The variant at rest (its UV layout is the one the texture lives on;
+    /// Phase I starts from it).
     pub template: Template,
     /// The posed mesh.
     pub mesh: Mesh,
@@ -78,6 +85,8 @@ pub struct Scene {
     pub pose: Pose,
     /// Front and back cameras: one framing, garment centred with a 6% margin.
     pub cameras: [OrthoCamera; 2],
+    /// The front photo's studio lights; none for emission-only renders.
+    pub lights: Option<StudioLights>,
 }
 
 impl Scene {
@@ -106,7 +115,7 @@ impl Scene {
         // One framing for both views, so the garment has the same size in each.
         let front = OrthoCamera::framing(Panel::Front, lo, hi, size, size, 0.06);
         let pose = Pose { template: name.to_string(), blendshapes: chosen, shape, seed, shape_draw };
-        Ok(Scene { template, mesh, pose, cameras: [front, front.flipped()] })
+        Ok(Scene { template, mesh, pose, cameras: [front, front.flipped()], lights: None })
     }
 
     /// Writes what any renderer needs into `dir`: `garment.obj` +
@@ -130,18 +139,30 @@ impl Scene {
         let uv = UvRaster::new(&self.mesh, texture_size).used();
         let path = dir.join("uv_mask.png");
         uv.save(&path).map_err(|source| SyntheticError::Image { path: path.clone(), source })?;
-        let info = Cameras { front: self.cameras[0], back: self.cameras[1], pose: &self.pose };
+        let info = Cameras { front: self.cameras[0], back: self.cameras[1], lights: self.lights.map(|l| [l, l.turned()]), pose: &self.pose };
         let path = dir.join("cameras.json");
         std::fs::write(&path, serde_json::to_string_pretty(&info).expect("plain data serialises"))
             .map_err(|source| SyntheticError::Write { path: path.clone(), source })?;
         Ok(())
     }
 
-    /// Renders the front and back views with `texture` (RGBA, emission
-    /// only, alpha = coverage, 3x3 supersampling).
+    /// The scene in `look`'s studio: the mesh wrinkled, the cameras
+    /// jittered, the lights set.
+    pub fn in_studio(self, look: &StudioLook) -> Scene {
+        let mesh = wrinkled(&self.mesh, &look.wrinkles);
+        let cameras = [0, 1].map(|i| jittered(self.cameras[i], &look.jitter[i]));
+        Scene { mesh, cameras, lights: Some(look.lights), ..self }
+    }
+
+    /// Renders the front and back views with `texture` (RGBA, alpha =
+    /// coverage, 3x3 supersampling): emission only, or lit by the studio
+    /// lights (turned with the camera for the back).
     pub fn render(&self, texture: &RgbaImage) -> [RgbaImage; 2] {
-        let opts = RenderOptions { material: Material::Texture(texture), shaded: false, supersample: 3 };
-        self.cameras.map(|cam| render(&self.mesh, &cam, &opts))
+        let shading = |i: usize| match self.lights {
+            None => Shading::Emission,
+            Some(l) => Shading::Studio(if i == 0 { l } else { l.turned() }),
+        };
+        [0, 1].map(|i| render(&self.mesh, &self.cameras[i], &RenderOptions { material: Material::Texture(texture), shading: shading(i), supersample: 3 }))
     }
 
     /// Writes the whole pair into `dir`: the layout files, `texture.png`,

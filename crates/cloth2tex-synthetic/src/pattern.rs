@@ -3,8 +3,8 @@
 use cloth2tex_mesh::spec::SplitMix64;
 use image::{Rgba, RgbaImage};
 
-/// A garment-like test texture: coloured stripes and checks that differ
-/// between the front panel (left half) and the back panel (right half).
+/// A garment-like test texture: coloured stripes and blocks in the left
+/// half of the square, checks in the right half.
 pub fn pattern_texture(size: u32, seed: u64) -> RgbaImage {
     let mut rng = SplitMix64(seed);
     let mut channel = || 40 + (rng.next_f32() * 200.0) as u8;

@@ -19,3 +19,26 @@ fn a_seed_whose_first_shape_crosses_itself_draws_again_from_the_seed() {
     let c = Scene::new("jacket", &[], Some(0), 64).unwrap();
     assert_eq!((c.pose.shape_draw, c.pose.shape), (Some(0), spec.random_shape(0)));
 }
+
+#[test]
+fn the_studio_look_shades_the_garment_about_as_bright_as_the_texture() {
+    use cloth2tex_synthetic::StudioLook;
+    let grey = image::RgbaImage::from_pixel(64, 64, image::Rgba([160, 160, 160, 255]));
+    let flat = Scene::new("tshirt", &[], Some(2), 128).unwrap();
+    let [f, _] = flat.render(&grey);
+    for seed in 0..4 {
+        let lit = Scene::new("tshirt", &[], Some(2), 128).unwrap().in_studio(&StudioLook::draw(seed));
+        let [front, back] = lit.render(&grey);
+        for (view, img) in [("front", &front), ("back", &back)] {
+            let values: Vec<f32> = img.pixels().filter(|p| p[3] == 255).map(|p| p[0] as f32).collect();
+            let mean = values.iter().sum::<f32>() / values.len() as f32;
+            let spread = values.iter().map(|v| (v - mean).abs()).sum::<f32>() / values.len() as f32;
+            // Exposure 0.9-1.05 for surfaces facing the camera, less where they turn away.
+            assert!((110.0..=170.0).contains(&mean), "seed {seed} {view}: mean {mean}");
+            assert!(spread > 2.0, "seed {seed} {view}: the shading varies ({spread})");
+            let covered = |i: &image::RgbaImage| i.pixels().filter(|p| p[3] > 127).count() as f32;
+            assert!((covered(img) / covered(&f) - 1.0).abs() < 0.2, "seed {seed} {view}: the jitter keeps the garment's size");
+        }
+    }
+    assert!(f.pixels().filter(|p| p[3] == 255).all(|p| p[0] == 160), "emission only is the texture itself");
+}

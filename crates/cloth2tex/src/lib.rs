@@ -33,11 +33,11 @@ mod provenance;
 pub mod staging;
 mod turntable;
 
-pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, View};
+pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, TextureSize, View};
 pub use cloth2tex_mesh::{BuildOptions, Template};
 pub use error::Error;
 pub use gallery::Gallery;
-pub use garment::{Garment, Inpainting};
+pub use garment::{panels, Garment, Inpainting};
 pub use page::Page;
 pub use options::{Inpaint, Options};
 pub use photo::Photo;

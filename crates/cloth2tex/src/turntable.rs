@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use cloth2tex_mesh::{Mesh, Panel};
-use cloth2tex_raster::{render, Material, OrthoCamera, RenderOptions};
+use cloth2tex_raster::{render, Material, OrthoCamera, RenderOptions, Shading};
 use glam::{Quat, Vec3};
 use image::{Rgba, RgbaImage};
 use rayon::prelude::*;
@@ -32,7 +32,7 @@ pub fn views(mesh: &Mesh, texture: &RgbaImage) -> Vec<RgbaImage> {
     let reach = mesh.positions.iter().map(|p| Vec3::new(p.x - centre.x, 0.0, p.z - centre.z).length()).fold(0.0, f32::max);
     let (box_lo, box_hi) = (Vec3::new(centre.x - reach, lo.y, centre.z - reach), Vec3::new(centre.x + reach, hi.y, centre.z + reach));
     let camera = OrthoCamera::framing(Panel::Front, box_lo, box_hi, SIDE, SIDE, 0.05);
-    let opts = RenderOptions { material: Material::Texture(texture), shaded: true, supersample: 2 };
+    let opts = RenderOptions { material: Material::Texture(texture), shading: Shading::Headlight, supersample: 2 };
     (0..VIEWS)
         .into_par_iter()
         .map(|i| {

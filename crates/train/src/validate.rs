@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use cloth2tex_inpaint::blend::{blend, residual_mask, BANDS};
+use cloth2tex_inpaint::blend::{apply, BANDS};
 use cloth2tex_inpaint::Pix2PixHd;
 use image::{imageops, Rgba, RgbaImage};
 use serde::Serialize;
@@ -47,7 +47,7 @@ pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Resul
     for p in val {
         let i = &p.images;
         let out = model.predict_input(&p.input);
-        let done: Vec<RgbaImage> = BANDS.iter().map(|&b| blend(&i.coarse, &out, &residual_mask(&i.observed, &i.panels, b), &i.panels)).collect();
+        let done: Vec<RgbaImage> = BANDS.iter().map(|&b| apply(&i.coarse, &out, &i.observed, &i.panels, b)).collect();
         for (s, d) in per_band.iter_mut().zip(&done) {
             add(s, &cloth2tex_eval::score(d, &i.fine, &i.panels), val.len());
         }

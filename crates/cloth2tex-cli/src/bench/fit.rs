@@ -64,9 +64,9 @@ pub fn catalog_pairs(root: &Path) -> Result<Vec<(String, PathBuf)>> {
 
 /// One side of a catalog pair: the view to fit, the hand-made mask and
 /// landmarks, and the seconds that loading the bare photo took.
-type Side = (View, GrayImage, BTreeMap<String, Vec2>, f64);
+pub(crate) type Side = (View, GrayImage, BTreeMap<String, Vec2>, f64);
 
-fn side(dir: &Path, side: &str, auto: bool) -> Result<Side> {
+pub(crate) fn side(dir: &Path, side: &str, auto: bool) -> Result<Side> {
     let (photo, mask, lm) =
         (dir.join(format!("{side}.jpg")), dir.join(format!("{side}_mask.png")), dir.join(format!("{side}_landmarks.json")));
     let mut quiet = |_m: String| {};

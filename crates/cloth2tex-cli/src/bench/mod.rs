@@ -2,6 +2,7 @@
 
 pub mod fit;
 mod inpaint;
+mod inpaint_real;
 mod raster;
 mod segment;
 mod synthetic;
@@ -87,6 +88,24 @@ pub enum BenchCommand {
         /// Repetitions (1-1000); the median is reported.
         #[arg(long, default_value_t = 3, value_parser = crate::ranges::count(1, 1000))]
         runs: usize,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Phase II on a catalog's real pairs: each pair fitted once, its coarse
+    /// texture completed by `none`, `ns` and Pix2PixHD (the model's blend,
+    /// and the paper's), the re-render PSNR against the photo inside the
+    /// hand-made mask, and a picture grid per pair.
+    InpaintReal {
+        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks + landmarks.
+        #[arg(long)]
+        catalog: std::path::PathBuf,
+        /// A Pix2PixHD model file (default: the shipped model, built in).
+        #[arg(long, value_name = "FILE")]
+        model: Option<std::path::PathBuf>,
+        /// Folder for the grids (`grid_<category>_<id>.png`).
+        #[arg(long)]
+        out: std::path::PathBuf,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -229,6 +248,26 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                 for (k, v) in &rows {
                     println!("{k:<10} {v:8.1} ms per {size}x{size} texture (median of {runs}; target 1000 ms)");
                 }
+            }
+            Ok(())
+        }
+        BenchCommand::InpaintReal { catalog, model, out, json } => {
+            let method = crate::inpaint_args::InpaintArg::Pix2PixHd.method(model.as_deref())?;
+            let cloth2tex_inpaint::Method::Pix2PixHd(network) = method else { unreachable!("asked for Pix2PixHD") };
+            let rows = inpaint_real::run(&catalog, &network, &out, |r| {
+                if !json {
+                    let cells: Vec<String> = r.psnr.iter().map(|(m, p)| format!("{m} {p:.2} dB")).collect();
+                    println!("{:<28} {}", r.pair, cells.join("  "));
+                }
+            })?;
+            let names: Vec<String> = rows.first().map(|r| r.psnr.iter().map(|(m, _)| m.clone()).collect()).unwrap_or_default();
+            let means: Vec<(String, f64)> =
+                names.iter().enumerate().map(|(k, m)| (m.clone(), rows.iter().map(|r| r.psnr[k].1).sum::<f64>() / rows.len().max(1) as f64)).collect();
+            if json {
+                println!("{}", serde_json::json!({"pairs": rows, "mean_psnr": means}));
+            } else {
+                let cells: Vec<String> = means.iter().map(|(m, p)| format!("{m} {p:.3} dB")).collect();
+                println!("mean re-render PSNR inside the masks over {} pairs: {}", rows.len(), cells.join("; "));
             }
             Ok(())
         }

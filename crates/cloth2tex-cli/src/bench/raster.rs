@@ -5,7 +5,7 @@ use std::time::Instant;
 use anyhow::Result;
 use burn::tensor::{Device, Tensor, TensorData};
 use cloth2tex_mesh::{BuildOptions, Mesh, Panel, Template};
-use cloth2tex_raster::{faces_tensor, interpolate, rasterize, render, soft_silhouette, texture, Material, OrthoCamera, Projection, RenderOptions};
+use cloth2tex_raster::{faces_tensor, interpolate, rasterize, render, soft_silhouette, texture, Material, OrthoCamera, Projection, RenderOptions, Shading};
 
 /// Sharpness of the benchmarked soft silhouette, in pixels squared.
 pub const SIGMA: f32 = 1.0;
@@ -83,7 +83,7 @@ pub fn run(runs: usize) -> Result<Figures> {
     ));
 
     let image = cloth2tex_raster::draw::checker_texture(512, 16);
-    let opts = RenderOptions { material: Material::Texture(&image), shaded: false, supersample: 3 };
+    let opts = RenderOptions { material: Material::Texture(&image), shading: Shading::Emission, supersample: 3 };
     rows.push(("render_512_ms", median_ms(runs, || drop(render(mesh, &cam512, &opts)))));
     Ok(Figures { faces: mesh.face_count(), rows })
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use cloth2tex_fit::{FitConfig, Fitter, View};
+use cloth2tex_fit::{FitConfig, Fitter, TextureSize, View};
 use cloth2tex_metrics::{psnr_masked, ssim_masked};
 use serde::Serialize;
 
@@ -37,10 +37,13 @@ pub struct SampleFigures {
     pub seconds: f64,
 }
 
+/// Side of the known and the recovered textures.
+const TEXTURE_SIZE: u32 = 512;
+
 /// Renders, fits and scores `seeds` samples of each template in `names`;
 /// work files go to `scratch`.
 pub fn run(names: &[String], seeds: u64, config: &FitConfig, scratch: &Path, mut each: impl FnMut(&SampleFigures)) -> Result<Vec<SampleFigures>> {
-    let fitter = Fitter::new(config.clone());
+    let fitter = Fitter::new(FitConfig { texture_size: TextureSize::Fixed(TEXTURE_SIZE), ..config.clone() });
     let mut rows = Vec::new();
     for name in names {
         for seed in 0..seeds {
@@ -49,7 +52,7 @@ pub fn run(names: &[String], seeds: u64, config: &FitConfig, scratch: &Path, mut
             // The fit starts from the variant's rest pose: the known texture
             // lives on that variant's UV layout.
             let scene = Scene::new(name, &[], Some(seed), 512)?;
-            let known = pattern_texture(config.texture_size, seed);
+            let known = pattern_texture(TEXTURE_SIZE, seed);
             scene.write_pair(&dir, &known)?;
             let mut quiet = |_m: String| {};
             let view = |side: &str, warn: &mut dyn FnMut(String)| {

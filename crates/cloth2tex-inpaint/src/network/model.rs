@@ -11,7 +11,7 @@ use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbaImage};
 
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
-use crate::blend::{blend, residual_mask};
+use crate::blend::{apply, WHOLE};
 use crate::diffuse;
 
 /// Metadata key of the generator's shape.
@@ -52,12 +52,14 @@ fn metadata(bytes: &[u8], path: &Path) -> Result<serde_json::Value, ModelError> 
 }
 
 /// A generator ready for inference.
+#[derive(Clone)]
 pub struct Pix2PixHd {
     /// The network.
     pub generator: Generator,
     /// Its shape.
     pub config: GeneratorConfig,
-    /// Width (texels) of the band around the holes that its output also replaces.
+    /// Width (texels) of the band around the holes that its output also
+    /// replaces, or [`WHOLE`].
     pub band: u32,
     /// Texture side it was trained at: larger textures are completed at
     /// this size and the network's correction is scaled up.
@@ -88,8 +90,8 @@ impl Pix2PixHd {
         // Nonsense in the metadata is refused before it sizes tensors or images.
         config.check().map_err(|e| error(path, e))?;
         let multiple = 1u32 << config.downsamplings;
-        if !(multiple..=8192).contains(&resolution) || band > 256 {
-            return Err(error(path, format!("training resolution {resolution} or band {band} out of range ({multiple}-8192, 0-256)")));
+        if !(multiple..=8192).contains(&resolution) || (band > 256 && band != WHOLE) {
+            return Err(error(path, format!("training resolution {resolution} or band {band} out of range ({multiple}-8192, 0-256 or {WHOLE})")));
         }
         let device = Device::flex();
         let mut generator = Generator::new(&config, &device);
@@ -160,11 +162,12 @@ impl Pix2PixHd {
     }
 
     /// Completes `texture`: the network's output blended into the residual
-    /// mask (holes and the band around them), then bilateral-filtered there.
-    /// (Set `band` first to try another width.)
+    /// mask (holes and the band around them), then bilateral-filtered there;
+    /// or, for band [`WHOLE`], on every panel texel. (Set `band` first to
+    /// try another.)
     pub fn complete(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
         let out = self.predict(texture, observed, panels);
-        blend(texture, &out, &residual_mask(observed, panels, self.band), panels)
+        apply(texture, &out, observed, panels, self.band)
     }
 }
 

@@ -1,0 +1,107 @@
+//! `cloth2tex bench inpaint-real`: Phase II on the real catalog pairs,
+//! which have no ground-truth texture. Each pair is fitted once; its
+//! coarse texture is completed by each method; the garment is rendered
+//! with each result and scored against the photo inside the hand-made
+//! mask. A picture grid per pair puts photo, re-renders and textures side
+//! by side for a person to judge.
+
+use std::path::Path;
+
+use anyhow::Result;
+use cloth2tex_eval::compose;
+use cloth2tex_fit::{FitConfig, Fitter};
+use cloth2tex_inpaint::blend::apply;
+use cloth2tex_inpaint::{diffuse, Pix2PixHd};
+use cloth2tex_metrics::psnr_masked;
+use cloth2tex_mesh::{library, BuildOptions, Template};
+use cloth2tex_raster::{render, Material, RenderOptions, Shading};
+use image::{imageops, Rgba, RgbaImage};
+use serde::Serialize;
+
+use super::fit::{catalog_pairs, side};
+use crate::lettering;
+
+/// Re-render PSNR of one pair under each method.
+#[derive(Serialize)]
+pub struct PairPsnr {
+    /// `<category>/<id>`.
+    pub pair: String,
+    /// (method, mean over front and back of the re-render PSNR in dB inside the mask).
+    pub psnr: Vec<(String, f64)>,
+}
+
+/// Side of each picture in the grids.
+const THUMB: u32 = 160;
+
+/// The methods compared: name and how the coarse texture is completed.
+fn methods(model: &Pix2PixHd) -> Vec<(String, Option<u32>)> {
+    let mut m = vec![("none".to_string(), None), ("ns".to_string(), None), (format!("pix2pixhd (band {})", model.band), Some(model.band))];
+    if model.band != 0 {
+        m.push(("pix2pixhd (paper's blend, band 0)".to_string(), Some(0)));
+    }
+    m
+}
+
+/// Runs the comparison; writes `grid_<category>_<id>.png` into `out`.
+pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&PairPsnr)) -> Result<Vec<PairPsnr>> {
+    std::fs::create_dir_all(out)?;
+    let fitter = Fitter::new(FitConfig::default());
+    let list = methods(model);
+    let mut rows = Vec::new();
+    for (category, dir) in catalog_pairs(root)? {
+        let spec = library::spec(&category)?;
+        let template = Template::builtin(&spec.name, &BuildOptions::default())?;
+        let [(front, front_mask, ..), (back, back_mask, ..)] = [side(&dir, "front", false)?, side(&dir, "back", false)?];
+        let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
+        let coarse = &fit.texture;
+        let panels = cloth2tex::panels(coarse);
+        let network = model.predict(coarse, &fit.observed, &panels);
+        let (views, masks) = ([&front, &back], [&front_mask, &back_mask]);
+        let mut psnr = Vec::new();
+        let mut row_pictures = vec![thumb(&views[0].image)];
+        let mut textures = Vec::new();
+        for (name, band) in &list {
+            let texture = match (name.as_str(), band) {
+                ("none", _) => coarse.clone(),
+                ("ns", _) => diffuse(coarse, &fit.observed, &panels),
+                (_, Some(b)) => apply(coarse, &network, &fit.observed, &panels, *b),
+                _ => unreachable!("every method is listed above"),
+            };
+            let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
+            let renders: Vec<_> = (0..2).map(|i| compose(&render(&fit.mesh, &fit.cameras[i], &opts), [255; 3])).collect();
+            let p = (0..2).map(|i| psnr_masked(&renders[i], &views[i].image, masks[i])).sum::<f64>() / 2.0;
+            psnr.push((name.clone(), p));
+            row_pictures.push(thumb(&renders[0]));
+            textures.push(thumb(&compose(&texture, [255; 3])));
+        }
+        row_pictures.extend(textures);
+        let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
+        let labels: Vec<String> = std::iter::once("photo".to_string())
+            .chain(list.iter().map(|(n, _)| format!("render: {n}")))
+            .chain(list.iter().map(|(n, _)| format!("texture: {n}")))
+            .collect();
+        grid(&row_pictures, &labels).save(out.join(format!("grid_{}.png", pair.replace('/', "_"))))?;
+        let row = PairPsnr { pair, psnr };
+        each(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// An RGB picture scaled to fit a `THUMB` square, as RGBA.
+fn thumb(img: &image::RgbImage) -> RgbaImage {
+    let rgba = image::DynamicImage::ImageRgb8(img.clone()).to_rgba8();
+    imageops::resize(&rgba, THUMB, THUMB * img.height() / img.width().max(1), imageops::FilterType::Triangle)
+}
+
+/// One row of pictures, each with its label above.
+fn grid(pictures: &[RgbaImage], labels: &[String]) -> RgbaImage {
+    let height = pictures.iter().map(|p| p.height()).max().unwrap_or(THUMB) + 14;
+    let mut out = RgbaImage::from_pixel((THUMB + 4) * pictures.len() as u32, height, Rgba([255, 255, 255, 255]));
+    for (i, (p, l)) in pictures.iter().zip(labels).enumerate() {
+        let x = ((THUMB + 4) * i as u32) as i64;
+        lettering::text(&mut out, x, 2, l, 1, Rgba([0, 0, 0, 255]));
+        imageops::overlay(&mut out, p, x, 14);
+    }
+    out
+}
