@@ -10,7 +10,7 @@ use std::path::Path;
 use anyhow::Result;
 use cloth2tex_eval::compose;
 use cloth2tex_fit::{FitConfig, Fitter};
-use cloth2tex_inpaint::blend::apply;
+use cloth2tex_inpaint::blend::{apply, WHOLE};
 use cloth2tex_inpaint::{diffuse, Pix2PixHd};
 use cloth2tex_metrics::psnr_masked;
 use cloth2tex_mesh::{library, BuildOptions, Template};
@@ -33,21 +33,37 @@ pub struct PairPsnr {
 /// Side of each picture in the grids.
 const THUMB: u32 = 160;
 
-/// The methods compared: name and how the coarse texture is completed.
-fn methods(model: &Pix2PixHd) -> Vec<(String, Option<u32>)> {
-    let mut m = vec![("none".to_string(), None), ("ns".to_string(), None), (format!("pix2pixhd (band {})", model.band), Some(model.band))];
-    if model.band != 0 {
-        m.push(("pix2pixhd (paper's blend, band 0)".to_string(), Some(0)));
+/// A method compared: its name, its label on the grids (capital letters
+/// only) and, for the network, the band its output is blended with.
+struct Compared {
+    name: String,
+    label: &'static str,
+    band: Option<u32>,
+}
+
+/// The methods compared: none, ns, the network with the model's band and,
+/// where that is not the paper's blend, with the paper's (band 0).
+fn methods(model: &Pix2PixHd) -> Vec<Compared> {
+    let own = if model.band == WHOLE { "NETWORK EVERYWHERE" } else { "NETWORK IN HOLES" };
+    let mut m = vec![
+        Compared { name: "none".into(), label: "NONE", band: None },
+        Compared { name: "ns".into(), label: "NS", band: None },
+        Compared { name: format!("pix2pixhd (band {})", model.band), label: own, band: Some(model.band) },
+    ];
+    if model.band == WHOLE {
+        m.push(Compared { name: "pix2pixhd (paper's blend, band 0)".into(), label: "NETWORK IN HOLES", band: Some(0) });
     }
     m
 }
 
-/// Runs the comparison; writes `grid_<category>_<id>.png` into `out`.
+/// Runs the comparison; writes `grid_<category>_<id>.png` per pair and
+/// `grid.jpg` (every pair, one row each) into `out`.
 pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&PairPsnr)) -> Result<Vec<PairPsnr>> {
     std::fs::create_dir_all(out)?;
     let fitter = Fitter::new(FitConfig::default());
     let list = methods(model);
     let mut rows = Vec::new();
+    let mut sheet: Vec<RgbaImage> = Vec::new();
     for (category, dir) in catalog_pairs(root)? {
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
@@ -60,30 +76,41 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         let mut psnr = Vec::new();
         let mut row_pictures = vec![thumb(&views[0].image)];
         let mut textures = Vec::new();
-        for (name, band) in &list {
-            let texture = match (name.as_str(), band) {
+        for m in &list {
+            let texture = match (m.name.as_str(), m.band) {
                 ("none", _) => coarse.clone(),
                 ("ns", _) => diffuse(coarse, &fit.observed, &panels),
-                (_, Some(b)) => apply(coarse, &network, &fit.observed, &panels, *b),
+                (_, Some(b)) => apply(coarse, &network, &fit.observed, &panels, b),
                 _ => unreachable!("every method is listed above"),
             };
             let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
             let renders: Vec<_> = (0..2).map(|i| compose(&render(&fit.mesh, &fit.cameras[i], &opts), [255; 3])).collect();
             let p = (0..2).map(|i| psnr_masked(&renders[i], &views[i].image, masks[i])).sum::<f64>() / 2.0;
-            psnr.push((name.clone(), p));
+            psnr.push((m.name.clone(), p));
             row_pictures.push(thumb(&renders[0]));
             textures.push(thumb(&compose(&texture, [255; 3])));
         }
         row_pictures.extend(textures);
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
-        let labels: Vec<String> = std::iter::once("photo".to_string())
-            .chain(list.iter().map(|(n, _)| format!("render: {n}")))
-            .chain(list.iter().map(|(n, _)| format!("texture: {n}")))
+        let labels: Vec<String> = std::iter::once(pair.replace(['/', '-', '_'], " ").to_uppercase())
+            .chain(list.iter().map(|m| format!("RENDER {}", m.label)))
+            .chain(list.iter().map(|m| format!("TEXTURE {}", m.label)))
             .collect();
-        grid(&row_pictures, &labels).save(out.join(format!("grid_{}.png", pair.replace('/', "_"))))?;
+        let row_grid = grid(&row_pictures, &labels);
+        row_grid.save(out.join(format!("grid_{}.png", pair.replace('/', "_"))))?;
+        sheet.push(row_grid);
         let row = PairPsnr { pair, psnr };
         each(&row);
         rows.push(row);
+    }
+    if let Some(first) = sheet.first() {
+        let mut all = RgbaImage::from_pixel(first.width(), sheet.iter().map(|g| g.height()).sum(), Rgba([255, 255, 255, 255]));
+        let mut y = 0;
+        for g in &sheet {
+            imageops::overlay(&mut all, g, 0, y);
+            y += g.height() as i64;
+        }
+        image::DynamicImage::ImageRgba8(all).to_rgb8().save(out.join("grid.jpg"))?;
     }
     Ok(rows)
 }
