@@ -140,3 +140,46 @@ fn landmarks_picture_and_labelme_file_cover_every_label() {
     assert!(labels["lso"].x < labels["rso"].x);
     assert_fails_with(&run(&["templates", "landmarks", "kilt", "--out", png.to_str().unwrap()]), &["kilt"]);
 }
+
+#[test]
+fn bench_inpaint_real_scores_each_method_on_a_catalog_pair_and_draws_the_grid() {
+    let dir = tmp("inpaint-real");
+    let tex = dir.join("tex.png");
+    image::RgbaImage::from_fn(64, 64, |x, y| image::Rgba([if (x / 8 + y / 8) % 2 == 0 { 200 } else { 60 }, 90, 140, 255])).save(&tex).unwrap();
+    let render = dir.join("render");
+    let out = run(&["render", "--template", "skirt", "--texture", tex.to_str().unwrap(), "--size", "128", "--studio", "4", "--out", render.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // A catalog pair as the catalog folders hold them: JPEG photos, mask files, labelme landmarks.
+    let pair = dir.join("catalog/skirt/p-00");
+    std::fs::create_dir_all(&pair).unwrap();
+    for side in ["front", "back"] {
+        let rgba = image::open(render.join(format!("{side}.png"))).unwrap().to_rgba8();
+        let photo = image::RgbImage::from_fn(128, 128, |x, y| {
+            let p = rgba.get_pixel(x, y);
+            let a = p[3] as u32;
+            image::Rgb(std::array::from_fn(|c| ((p[c] as u32 * a + 255 * (255 - a)) / 255) as u8))
+        });
+        photo.save(pair.join(format!("{side}.jpg"))).unwrap();
+        image::GrayImage::from_fn(128, 128, |x, y| image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])).save(pair.join(format!("{side}_mask.png"))).unwrap();
+        std::fs::copy(render.join(format!("{side}_landmarks.json")), pair.join(format!("{side}_landmarks.json"))).unwrap();
+    }
+    let grids = dir.join("grids");
+    let out = run(&["bench", "inpaint-real", "--catalog", dir.join("catalog").to_str().unwrap(), "--out", grids.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 1);
+    let psnr = pairs[0]["psnr"].as_array().unwrap();
+    let names: Vec<&str> = psnr.iter().map(|m| m[0].as_str().unwrap()).collect();
+    assert_eq!(&names[..2], ["none", "ns"]);
+    assert!(names[2].starts_with("pix2pixhd"), "{names:?}");
+    // Every method re-renders the photo closely, none exactly (JPEG, edges).
+    for m in psnr {
+        let db = m[1].as_f64().unwrap();
+        assert!((12.0..60.0).contains(&db), "{m}");
+    }
+    for f in ["grid.jpg", "grid_skirt_p-00.png"] {
+        let img = image::open(grids.join(f)).unwrap();
+        assert!(img.width() > 4 * 160 && img.height() > 100, "{f}: {:?}", (img.width(), img.height()));
+    }
+}
