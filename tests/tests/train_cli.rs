@@ -93,6 +93,15 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     assert!(out.status.success());
     let cols = |r: &str| r.split(',').take(10).map(str::to_string).collect::<Vec<_>>();
     assert_eq!(cols(&log_rows(&again)[1]), cols(&rows[1]), "losses and validation scores repeat with the seed");
+
+    // --resolution trains on the samples scaled down, and says so in the model.
+    let small = root.join("small");
+    let out = train(&root.join("data"), &small, &["--epochs", "1", "--decay-epochs", "1", "--resolution", "16"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let meta = String::from_utf8_lossy(&std::fs::read(small.join("model.safetensors")).unwrap()).to_string();
+    assert!(meta.contains("\"resolution\":\"16\""), "trained at 16");
+    let grid = image::open(small.join("samples/epoch_001.png")).unwrap();
+    assert_eq!(grid.width(), 3 * 16 + 16, "the grid shows 16-texel samples (coarse | completed | truth)");
     std::fs::remove_dir_all(&root).ok();
 }
 

@@ -8,6 +8,7 @@ use burn::prelude::*;
 use cloth2tex_inpaint::dataset::{samples, Sample};
 use cloth2tex_inpaint::network::features::{from_image, NetworkInput};
 use cloth2tex_inpaint::network::generator::INPUT_CHANNELS;
+use image::imageops::{self, FilterType};
 use image::{GrayImage, RgbaImage};
 
 /// One sample, ready for the network.
@@ -42,12 +43,28 @@ fn panel_values(panels: &GrayImage, size: (usize, usize)) -> Vec<f32> {
     v
 }
 
-/// Loads every finished sample of the set in `dir`, calling `each` after each.
-pub fn load(dir: &Path, multiple: usize, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
+/// `images` scaled down so that their longer side is at most `side`
+/// (masks thresholded again at half).
+fn at_most(images: Sample, side: Option<u32>) -> Sample {
+    let (w, h) = images.fine.dimensions();
+    let Some(side) = side.filter(|&s| s < w.max(h)) else { return images };
+    let (nw, nh) = ((w * side / w.max(h)).max(1), (h * side / w.max(h)).max(1));
+    let colour = |i: &RgbaImage| imageops::resize(i, nw, nh, FilterType::Triangle);
+    let mask = |m: &GrayImage| {
+        let mut m = imageops::resize(m, nw, nh, FilterType::Triangle);
+        m.pixels_mut().for_each(|p| p[0] = if p[0] > 127 { 255 } else { 0 });
+        m
+    };
+    Sample { fine: colour(&images.fine), coarse: colour(&images.coarse), observed: mask(&images.observed), panels: mask(&images.panels) }
+}
+
+/// Loads every finished sample of the set in `dir`, scaled down to
+/// `resolution` where given, calling `each` after each.
+pub fn load(dir: &Path, multiple: usize, resolution: Option<u32>, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
     let list = samples(dir).map_err(|e| anyhow!(e))?;
     let mut out = Vec::with_capacity(list.len());
     for s in list {
-        let images = Sample::load(&s.dir).map_err(|e| anyhow!(e))?;
+        let images = at_most(Sample::load(&s.dir).map_err(|e| anyhow!(e))?, resolution);
         let input = NetworkInput::new(&images.coarse, &images.observed, &images.panels, multiple);
         let truth = from_image(&images.fine, input.size);
         let panels = panel_values(&images.panels, input.size);

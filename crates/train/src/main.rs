@@ -71,6 +71,11 @@ struct Args {
     /// Use only the first N training samples (quick runs).
     #[arg(long)]
     limit: Option<usize>,
+    /// Train at this texture side (16-4096): larger samples are scaled
+    /// down as they load. The model then completes larger textures at this
+    /// size and scales its correction up (a quarter of the work per halving).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
+    resolution: Option<u32>,
     /// Continue the run in `--out` from its last checkpoint.
     #[arg(long)]
     resume: bool,
@@ -138,11 +143,11 @@ fn run(args: Args) -> Result<()> {
 
     let loading = bar(0, "loading");
     let mut tick = || loading.inc(1);
-    let load_train = |tick: &mut dyn FnMut()| data::load(&args.data, multiple, tick).with_context(|| format!("training set {}", args.data.display()));
+    let load_train = |tick: &mut dyn FnMut()| data::load(&args.data, multiple, args.resolution, tick).with_context(|| format!("training set {}", args.data.display()));
     let (mut train, val) = match &args.val {
         // Choosing a model's band needs only the validation set.
         Some(v) => {
-            let val = data::load(v, multiple, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
+            let val = data::load(v, multiple, args.resolution, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
             (if args.select_band.is_some() { Vec::new() } else { load_train(&mut tick)? }, val)
         }
         None => {
