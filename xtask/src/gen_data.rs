@@ -158,23 +158,32 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
 
     let start = Instant::now();
     let fine = image::open(dir.join("fine.png")).context("fine.png")?.to_rgba8();
-    match args.renderer {
-        Renderer::Builtin => {
-            for (img, panel) in scene.render(&fine).iter().zip(Panel::BOTH) {
-                img.save(dir.join(format!("{}.png", panel.name())))?;
-            }
+    let renders = match args.renderer {
+        Renderer::Builtin => scene.render(&fine),
+        Renderer::Blender => {
+            // Antialiased edges, as in real photos; shading needs more samples.
+            render_blender(dir, &dir.join("fine.png"), dir, if look.is_some() { 32 } else { 8 })?;
+            let read = |side: &str| -> Result<image::RgbaImage> {
+                Ok(image::open(dir.join(format!("{side}.png"))).with_context(|| format!("Blender's {side}.png"))?.to_rgba8())
+            };
+            [read("front")?, read("back")?]
         }
-        // Antialiased edges, as in real photos; shading needs more samples.
-        Renderer::Blender => render_blender(dir, &dir.join("fine.png"), dir, if look.is_some() { 32 } else { 8 })?,
-    }
+    };
     let photo = |side: &str| dir.join(format!("{side}.{}", if look.is_some() { "jpg" } else { "png" }));
-    if let Some(l) = &look {
-        for side in ["front", "back"] {
-            let render = image::open(dir.join(format!("{side}.png"))).with_context(|| format!("{side}.png"))?.to_rgba8();
-            let (jpeg, mask) = as_photo(&render, l);
-            std::fs::write(photo(side), jpeg)?;
-            mask.save(dir.join(format!("{side}_mask.png")))?;
-            std::fs::remove_file(dir.join(format!("{side}.png")))?;
+    for (render, panel) in renders.iter().zip(Panel::BOTH) {
+        let side = panel.name();
+        match &look {
+            Some(l) => {
+                let (jpeg, mask) = as_photo(render, l);
+                std::fs::write(photo(side), jpeg)?;
+                mask.save(dir.join(format!("{side}_mask.png")))?;
+                if args.renderer == Renderer::Blender {
+                    std::fs::remove_file(dir.join(format!("{side}.png")))?;
+                }
+            }
+            // Blender has written the flat look's PNGs already.
+            None if args.renderer == Renderer::Builtin => render.save(photo(side))?,
+            None => {}
         }
     }
     t.render = start.elapsed().as_secs_f64();

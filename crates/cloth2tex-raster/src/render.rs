@@ -73,8 +73,8 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
         .collect();
     let (face_ids, bary) = raster_hard_bary(&projected, &mesh.faces, h, w);
     let normals = (opts.shading != Shading::Emission).then(|| mesh.vertex_normals());
-    let maps = match opts.shading {
-        Shading::Studio(l) => Some([l.key.toward, l.fill.toward].map(|d| ShadowMap::new(mesh, d))),
+    let studio = match opts.shading {
+        Shading::Studio(l) => Some((l, [l.key.toward, l.fill.toward].map(|d| ShadowMap::new(mesh, d)))),
         _ => None,
     };
     let toward = cam.toward_camera();
@@ -90,16 +90,12 @@ pub fn render(mesh: &Mesh, cam: &impl Projection, opts: &RenderOptions) -> RgbaI
         };
         let Some(n) = &normals else { return colour };
         let nrm = mesh.faces[f].iter().zip(bary).map(|(&v, b)| n[v as usize] * b).sum::<Vec3>().normalize_or_zero();
-        match (opts.shading, &maps) {
-            (Shading::Studio(lights), Some(maps)) => {
-                // Two-sided cloth: the side the camera sees is the one lit.
-                let facing = if nrm.dot(toward) < 0.0 { -nrm } else { nrm };
-                let p: Vec3 = mesh.faces[f].iter().zip(bary).map(|(&v, b)| mesh.positions[v as usize] * b).sum();
-                let e = irradiance(&lights, maps, p, facing);
-                colour.to_array().map(|c| linear_to_srgb(srgb_to_linear(c) * e)).into()
-            }
-            _ => colour * (0.3 + 0.7 * nrm.dot(toward).abs()),
-        }
+        let Some((lights, maps)) = &studio else { return colour * (0.3 + 0.7 * nrm.dot(toward).abs()) };
+        // Two-sided cloth: the side the camera sees is the one lit.
+        let facing = if nrm.dot(toward) < 0.0 { -nrm } else { nrm };
+        let p: Vec3 = mesh.faces[f].iter().zip(bary).map(|(&v, b)| mesh.positions[v as usize] * b).sum();
+        let e = irradiance(lights, maps, p, facing);
+        colour.to_array().map(|c| linear_to_srgb(srgb_to_linear(c) * e)).into()
     };
     let mut out = RgbaImage::new(cw, ch);
     for py in 0..ch as usize {

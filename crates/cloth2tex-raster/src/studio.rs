@@ -134,11 +134,12 @@ impl ShadowMap {
 
 /// Shading of a surface point by `lights`: the light it receives as a
 /// share of full white (to multiply the linear albedo by). `normal` faces
-/// the camera; `maps` are the key's and the fill's shadow maps.
+/// the camera; `maps` are the key's and the fill's shadow maps (which hold
+/// each light's direction, normalised).
 pub(crate) fn irradiance(lights: &StudioLights, maps: &[ShadowMap; 2], p: Vec3, normal: Vec3) -> f32 {
     let mut e = lights.ambient;
     for (light, map) in [lights.key, lights.fill].iter().zip(maps) {
-        let cos = normal.dot(light.toward.normalize());
+        let cos = normal.dot(map.toward);
         if cos > 0.0 {
             e += light.strength * cos * map.lit(p, light.softness);
         }

@@ -33,12 +33,22 @@ pub struct PairPsnr {
 /// Side of each picture in the grids.
 const THUMB: u32 = 160;
 
+/// How a compared method completes the coarse texture.
+enum Completion {
+    /// Not at all.
+    Nothing,
+    /// The diffusion baseline.
+    Ns,
+    /// The network's output, blended with this band.
+    Network(u32),
+}
+
 /// A method compared: its name, its label on the grids (capital letters
-/// only) and, for the network, the band its output is blended with.
+/// only) and what it does.
 struct Compared {
     name: String,
     label: &'static str,
-    band: Option<u32>,
+    completion: Completion,
 }
 
 /// The methods compared: none, ns, the network with the model's band and,
@@ -46,12 +56,12 @@ struct Compared {
 fn methods(model: &Pix2PixHd) -> Vec<Compared> {
     let own = if model.band == WHOLE { "NETWORK EVERYWHERE" } else { "NETWORK IN HOLES" };
     let mut m = vec![
-        Compared { name: "none".into(), label: "NONE", band: None },
-        Compared { name: "ns".into(), label: "NS", band: None },
-        Compared { name: format!("pix2pixhd (band {})", model.band), label: own, band: Some(model.band) },
+        Compared { name: "none".into(), label: "NONE", completion: Completion::Nothing },
+        Compared { name: "ns".into(), label: "NS", completion: Completion::Ns },
+        Compared { name: format!("pix2pixhd (band {})", model.band), label: own, completion: Completion::Network(model.band) },
     ];
     if model.band == WHOLE {
-        m.push(Compared { name: "pix2pixhd (paper's blend, band 0)".into(), label: "NETWORK IN HOLES", band: Some(0) });
+        m.push(Compared { name: "pix2pixhd (paper's blend, band 0)".into(), label: "NETWORK IN HOLES", completion: Completion::Network(0) });
     }
     m
 }
@@ -77,11 +87,10 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         let mut row_pictures = vec![thumb(&views[0].image)];
         let mut textures = Vec::new();
         for m in &list {
-            let texture = match (m.name.as_str(), m.band) {
-                ("none", _) => coarse.clone(),
-                ("ns", _) => diffuse(coarse, &fit.observed, &panels),
-                (_, Some(b)) => apply(coarse, &network, &fit.observed, &panels, b),
-                _ => unreachable!("every method is listed above"),
+            let texture = match m.completion {
+                Completion::Nothing => coarse.clone(),
+                Completion::Ns => diffuse(coarse, &fit.observed, &panels),
+                Completion::Network(band) => apply(coarse, &network, &fit.observed, &panels, band),
             };
             let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
             let renders: Vec<_> = (0..2).map(|i| compose(&render(&fit.mesh, &fit.cameras[i], &opts), [255; 3])).collect();
