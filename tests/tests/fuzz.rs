@@ -115,7 +115,7 @@ fn model_files_never_panic() {
     use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig};
     use cloth2tex_inpaint::Pix2PixHd;
     let dir = common::tmp("fuzz-models");
-    let (config, device) = (GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1 }, burn::tensor::Device::flex());
+    let (config, device) = (GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1, normals: true }, burn::tensor::Device::flex());
     let path = dir.join("small.safetensors");
     Pix2PixHd::new(Generator::new(&config, &device), config, 2, 64, device).save(&path).unwrap();
     let bytes = std::fs::read(&path).unwrap();

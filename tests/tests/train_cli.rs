@@ -8,7 +8,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use common::{assert_fails_with, tmp};
-use image::{GrayImage, Luma, Rgba, RgbaImage};
+use image::{GrayImage, Luma, Rgb, RgbImage, Rgba, RgbaImage};
 
 fn train_binary() -> &'static Path {
     static BIN: OnceLock<std::path::PathBuf> = OnceLock::new();
@@ -37,6 +37,7 @@ fn write_set(root: &Path, n: usize) {
         coarse.save(dir.join("coarse.png")).unwrap();
         observed.save(dir.join("observed_mask.png")).unwrap();
         panels.save(dir.join("uv_mask.png")).unwrap();
+        RgbImage::from_fn(32, 32, |x, _| Rgb([(x * 8) as u8, 128, 220])).save(dir.join("normals.png")).unwrap();
         manifest += &format!("{{\"id\":\"{id}\",\"category\":\"stripes\",\"dir\":\"stripes/{id}\",\"status\":\"done\"}}\n");
     }
     std::fs::write(root.join("manifest.jsonl"), manifest).unwrap();
@@ -102,6 +103,16 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     assert!(meta.contains("\"resolution\":\"16\""), "trained at 16");
     let grid = image::open(small.join("samples/epoch_001.png")).unwrap();
     assert_eq!(grid.width(), 3 * 16 + 16, "the grid shows 16-texel samples (coarse | completed | truth)");
+
+    // L1 alone runs no discriminator; --no-normals makes a six-channel generator.
+    let plain = root.join("plain");
+    let out = train(&root.join("data"), &plain, &["--epochs", "1", "--decay-epochs", "1", "--adversarial", "0", "--no-normals"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let row = cols(&log_rows(&plain)[1]);
+    assert_eq!((row[2].as_str(), row[3].as_str(), row[4].as_str()), ("0.0", "0.0", "0.0"), "no adversarial terms: {row:?}");
+    assert!(row[5].parse::<f64>().unwrap() > 0.0, "an L1 term: {row:?}");
+    let meta = String::from_utf8_lossy(&std::fs::read(plain.join("model.safetensors")).unwrap()).to_string();
+    assert!(meta.contains("\\\"normals\\\":false") && String::from_utf8_lossy(&std::fs::read(small.join("model.safetensors")).unwrap()).contains("\\\"normals\\\":true"), "{meta:.300}");
     std::fs::remove_dir_all(&root).ok();
 }
 

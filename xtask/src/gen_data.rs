@@ -130,16 +130,10 @@ fn sample_seed(seed: u64, split: Split, category: &str, index: usize) -> u64 {
 /// Makes one sample in `dir` (a staging folder).
 fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Result<(serde_json::Value, Timings)> {
     let mut t = Timings::default();
-    let scene = Scene::new(&job.category, &[], Some(job.seed), 512)?;
     let look = (args.look == Look::Studio).then(|| StudioLook::draw(job.seed));
     let scene = match &look {
-        Some(l) => {
-            // An occluding pose replaces the sleeves' drawn weights; the variant stays the seed's.
-            let pose = l.occluding_pose(&scene.template.blendshapes);
-            let scene = if pose.is_empty() { scene } else { Scene::new(&job.category, &pose, Some(job.seed), 512)? };
-            scene.in_studio(l)
-        }
-        None => scene,
+        Some(l) => Scene::new_in_studio(&job.category, &[], Some(job.seed), 512, l)?,
+        None => Scene::new(&job.category, &[], Some(job.seed), 512)?,
     };
     scene.write_layout(dir, args.texture_size)?;
 
@@ -207,6 +201,7 @@ fn make_sample(job: &Job, args: &GenDataArgs, python: &Path, dir: &Path) -> Resu
     let fit = Fitter::new(config).fit(&scene.template, &views[0], &views[1], &mut |_| {})?;
     fit.texture.save(dir.join("coarse.png"))?;
     fit.observed.save(dir.join("observed_mask.png"))?;
+    fit.normal_map().save(dir.join("normals.png"))?;
     t.phase1 = start.elapsed().as_secs_f64();
 
     let texture_meta: serde_json::Value =

@@ -10,11 +10,13 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex_eval::{score, tps_texture, Scores, TpsView};
+use cloth2tex_fit::texture::normal_map;
 use cloth2tex_fit::View;
 use cloth2tex_inpaint::blend::WHOLE;
-use cloth2tex_inpaint::{inpaint, Method};
+use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_synthetic::Scene;
-use image::{imageops, GrayImage, Rgba, RgbaImage};
+use glam::Vec3;
+use image::{imageops, GrayImage, RgbImage, Rgba, RgbaImage};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
@@ -129,15 +131,20 @@ fn sample_view(dir: &Path, side: &str) -> Result<View> {
     Ok(View::load(&photo, mask.as_deref(), Some(&lm), &mut |_| {})?)
 }
 
-/// Recovered textures of one sample: method name -> (texture, observed mask, seconds).
-fn recover(dir: &Path, meta: &serde_json::Value, methods: &[String]) -> Result<Vec<(String, RgbaImage, GrayImage, f64)>> {
+/// A recovered texture: method name, texture, observed mask, normals, seconds.
+type Recovered = (String, RgbaImage, GrayImage, RgbImage, f64);
+
+/// Recovered textures of one sample. TPS has no fitted surface: its normals
+/// are the template's.
+fn recover(dir: &Path, meta: &serde_json::Value, methods: &[String]) -> Result<Vec<Recovered>> {
     let mut out = Vec::new();
     for m in methods {
         match m.as_str() {
             "phase1" => {
                 let tex = load(&dir.join("coarse.png"))?.to_rgba8();
                 let observed = load(&dir.join("observed_mask.png"))?.to_luma8();
-                out.push((m.clone(), tex, observed, meta["seconds"]["phase1"].as_f64().unwrap_or(0.0)));
+                let normals = load(&dir.join("normals.png"))?.to_rgb8();
+                out.push((m.clone(), tex, observed, normals, meta["seconds"]["phase1"].as_f64().unwrap_or(0.0)));
             }
             "tps" => {
                 let start = Instant::now();
@@ -148,7 +155,8 @@ fn recover(dir: &Path, meta: &serde_json::Value, methods: &[String]) -> Result<V
                 let (fv, bv) = (tps_view(&front), tps_view(&back));
                 let size = load(&dir.join("fine.png"))?.width();
                 let (tex, observed) = tps_texture(&scene.template, [&fv, &bv], size);
-                out.push((m.clone(), tex, observed, start.elapsed().as_secs_f64()));
+                let normals = normal_map(&scene.template.mesh, [Vec3::Z, Vec3::NEG_Z], size);
+                out.push((m.clone(), tex, observed, normals, start.elapsed().as_secs_f64()));
             }
             other => bail!("unknown recovery method `{other}` (tps, phase1)"),
         }
@@ -209,10 +217,10 @@ pub fn run(args: EvalArgs) -> Result<()> {
             p[3] = if m[0] > 127 { 255 } else { 0 };
         }
         let mut tiles = vec![shown];
-        for (rec, tex, observed, secs) in recover(dir, meta, &args.methods)? {
+        for (rec, tex, observed, normals, secs) in recover(dir, meta, &args.methods)? {
             for m in &methods {
                 let start = Instant::now();
-                let done = inpaint(&tex, &observed, &panels, m);
+                let done = inpaint(Coarse { texture: &tex, observed: &observed, panels: &panels, normals: &normals }, m);
                 let seconds = secs + start.elapsed().as_secs_f64();
                 let s = score(&done, &truth, &panels);
                 per_sample.push(SampleRow {

@@ -1,4 +1,5 @@
-//! Labels on pictures: a 3 x 5 pixel capital-letter font, scaled up.
+//! Labels on pictures: a 3 x 5 pixel font of capitals, digits and the
+//! decimal point, scaled up.
 
 use image::{Rgba, RgbaImage};
 
@@ -32,12 +33,37 @@ const GLYPHS: [[u8; 5]; 26] = [
     [0b111, 0b001, 0b010, 0b100, 0b111],
 ];
 
+/// Rows of each digit 0-9, as [`GLYPHS`].
+const DIGITS: [[u8; 5]; 10] = [
+    [0b111, 0b101, 0b101, 0b101, 0b111],
+    [0b010, 0b110, 0b010, 0b010, 0b111],
+    [0b110, 0b001, 0b010, 0b100, 0b111],
+    [0b110, 0b001, 0b010, 0b001, 0b110],
+    [0b101, 0b101, 0b111, 0b001, 0b001],
+    [0b111, 0b100, 0b110, 0b001, 0b110],
+    [0b011, 0b100, 0b111, 0b101, 0b111],
+    [0b111, 0b001, 0b010, 0b010, 0b010],
+    [0b111, 0b101, 0b111, 0b101, 0b111],
+    [0b111, 0b101, 0b111, 0b001, 0b110],
+];
+
+/// The rows of `ch` (letters in either case), if the font has it.
+fn glyph(ch: char) -> Option<[u8; 5]> {
+    let up = ch.to_ascii_uppercase();
+    match up {
+        'A'..='Z' => Some(GLYPHS[(up as u8 - b'A') as usize]),
+        '0'..='9' => Some(DIGITS[(up as u8 - b'0') as usize]),
+        '.' => Some([0, 0, 0, 0, 0b010]),
+        _ => None,
+    }
+}
+
 /// Width in pixels of `text` drawn at `scale` (letters 3 wide, 1 apart).
 pub fn width(text: &str, scale: u32) -> u32 {
     (text.chars().count() as u32 * 4).saturating_sub(1) * scale
 }
 
-/// Draws `text` (letters; others leave a gap) in capitals with its top-left
+/// Draws `text` (letters, digits and points; others leave a gap) in capitals with its top-left
 /// corner at (`x`, `y`), each font pixel a `scale` x `scale` square, on a
 /// white box one font pixel wider all round; clipped to the image.
 pub fn text(img: &mut RgbaImage, x: i64, y: i64, text: &str, scale: u32, colour: Rgba<u8>) {
@@ -54,7 +80,7 @@ pub fn text(img: &mut RgbaImage, x: i64, y: i64, text: &str, scale: u32, colour:
         }
     }
     for (i, ch) in text.chars().enumerate() {
-        let Some(glyph) = ch.to_ascii_uppercase().is_ascii_uppercase().then(|| GLYPHS[(ch.to_ascii_uppercase() as u8 - b'A') as usize]) else { continue };
+        let Some(glyph) = glyph(ch) else { continue };
         for (row, bits) in glyph.iter().enumerate() {
             for col in 0..3 {
                 if bits >> (2 - col) & 1 == 1 {
@@ -86,5 +112,17 @@ mod tests {
         assert_eq!(inked, expected);
         assert_eq!(img.get_pixel(1, 1), &Rgba([255, 255, 255, 255]), "on a white box");
         assert_eq!(width("lso", 3), 33);
+    }
+
+    #[test]
+    fn digits_and_the_point_have_glyphs_and_other_signs_leave_a_gap() {
+        let ink = Rgba([0, 0, 0, 255]);
+        let inked = |t: &str| {
+            let mut img = RgbaImage::from_pixel(12, 8, Rgba([255, 255, 255, 255]));
+            text(&mut img, 1, 1, t, 1, ink);
+            img.pixels().filter(|p| **p == ink).count()
+        };
+        // 1: 1 + 2 + 1 + 1 + 3 pixels; 8: 3 + 2 + 3 + 2 + 3; the point: one.
+        assert_eq!((inked("1"), inked("8"), inked("."), inked("-")), (8, 13, 1, 0));
     }
 }

@@ -28,8 +28,10 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=8192))]
     size: u32,
     /// Render in the studio look drawn from this seed (lights with soft
-    /// shadows, wrinkles, camera jitter; the images stay PNG, the look is
-    /// added to `cameras.json`).
+    /// shadows, wrinkles, camera jitter, and for 30% of the seeds a pose
+    /// whose sleeves cross the body, which overrides those two
+    /// `--blendshape` weights; the images stay PNG, the look is added to
+    /// `cameras.json`).
     #[arg(long)]
     studio: Option<u64>,
     /// Output folder.
@@ -51,10 +53,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let tex = image::open(&args.texture)
         .with_context(|| format!("{}: not a readable image", args.texture.display()))?
         .to_rgba8();
-    let scene = Scene::new(&args.template, &args.blendshapes, args.random_pose, args.size)?;
     let scene = match args.studio {
-        Some(seed) => scene.in_studio(&StudioLook::draw(seed)),
-        None => scene,
+        Some(seed) => Scene::new_in_studio(&args.template, &args.blendshapes, args.random_pose, args.size, &StudioLook::draw(seed))?,
+        None => Scene::new(&args.template, &args.blendshapes, args.random_pose, args.size)?,
     };
     staged(&args.out, |dir| scene.write_pair(dir, &tex))?;
     println!("rendered {} to {}", args.template, args.out.display());

@@ -21,7 +21,7 @@ pub struct Photo<'a> {
 }
 
 /// A per-vertex quantity interpolated at texel `i` of `uv` (none outside the panels).
-fn at(uv: &UvRaster, mesh: &Mesh, values: &[Vec3], i: usize) -> Option<Vec3> {
+pub(crate) fn at(uv: &UvRaster, mesh: &Mesh, values: &[Vec3], i: usize) -> Option<Vec3> {
     let f = uv.face[i];
     (f >= 0).then(|| mesh.faces[f as usize].iter().enumerate().map(|(k, &v)| values[v as usize] * uv.bary[3 * i + k]).sum())
 }

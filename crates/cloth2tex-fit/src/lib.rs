@@ -11,6 +11,7 @@ mod bake;
 mod config;
 mod deform;
 mod error;
+mod facing;
 mod figures;
 mod frame;
 #[cfg(test)]
@@ -31,6 +32,7 @@ mod texture_size;
 /// synthetic data): projecting photos into the UV texture, filling holes.
 pub mod texture {
     pub use crate::bake::{bake, fill_holes, sample, Photo, MIN_FACING};
+    pub use crate::facing::{encode_normal, normal_map};
     pub use cloth2tex_raster::UvRaster;
 }
 

@@ -1,11 +1,14 @@
 //! Samples of a `cargo xtask gen-data` set: each finished sample's folder
 //! holds the complete texture (`fine.png`), Phase I's coarse texture
-//! (`coarse.png`) and its observed texels (`observed_mask.png`), and the UV
-//! panels (`uv_mask.png`); `manifest.jsonl` lists them.
+//! (`coarse.png`), its observed texels (`observed_mask.png`) and the fitted
+//! surface's normals (`normals.png`), and the UV panels (`uv_mask.png`);
+//! `manifest.jsonl` lists them.
 
 use std::path::{Path, PathBuf};
 
-use image::{GrayImage, RgbaImage};
+use image::{GrayImage, RgbImage, RgbaImage};
+
+use crate::Coarse;
 
 /// A finished sample: its folder and manifest entry.
 pub struct SampleDir {
@@ -32,6 +35,8 @@ pub struct Sample {
     pub observed: GrayImage,
     /// UV panels.
     pub panels: GrayImage,
+    /// Normals of the fitted surface.
+    pub normals: RgbImage,
 }
 
 fn open(path: &Path) -> Result<image::DynamicImage, String> {
@@ -46,12 +51,20 @@ impl Sample {
             coarse: open(&dir.join("coarse.png"))?.to_rgba8(),
             observed: open(&dir.join("observed_mask.png"))?.to_luma8(),
             panels: open(&dir.join("uv_mask.png"))?.to_luma8(),
+            normals: open(&dir.join("normals.png"))
+                .map_err(|e| format!("{e}: the set predates the normal maps; make it again with `cargo xtask gen-data`"))?
+                .to_rgb8(),
         };
         let size = s.fine.dimensions();
-        if [s.coarse.dimensions(), s.observed.dimensions(), s.panels.dimensions()].iter().any(|d| *d != size) {
+        if [s.coarse.dimensions(), s.observed.dimensions(), s.panels.dimensions(), s.normals.dimensions()].iter().any(|d| *d != size) {
             return Err(format!("{}: the textures and masks differ in size", dir.display()));
         }
         Ok(s)
+    }
+
+    /// Phase I's part of the sample.
+    pub fn phase1(&self) -> Coarse<'_> {
+        Coarse { texture: &self.coarse, observed: &self.observed, panels: &self.panels, normals: &self.normals }
     }
 }
 

@@ -8,7 +8,7 @@ pub mod network;
 
 use std::sync::Arc;
 
-use image::{GrayImage, RgbaImage};
+use image::{GrayImage, RgbImage, RgbaImage};
 
 pub use diffusion::diffuse;
 pub use network::model::{ModelError, Pix2PixHd};
@@ -36,13 +36,27 @@ impl Method {
     }
 }
 
-/// Completes `texture`: texels inside `panels` (255) but outside `observed`
-/// (255) are filled by `method`; observed texels are kept (Pix2PixHD also
-/// replaces a one-texel band around the holes).
-pub fn inpaint(texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage, method: &Method) -> RgbaImage {
+/// Phase I's result as Phase II reads it; all four images have one size.
+#[derive(Clone, Copy)]
+pub struct Coarse<'a> {
+    /// The recovered texture.
+    pub texture: &'a RgbaImage,
+    /// Its observed texels (255).
+    pub observed: &'a GrayImage,
+    /// The UV panels (255).
+    pub panels: &'a GrayImage,
+    /// The fitted surface's normals per texel, in the frame of the camera
+    /// facing it (`cloth2tex_fit::Fit::normal_map`).
+    pub normals: &'a RgbImage,
+}
+
+/// Completes Phase I's texture: texels inside the panels but outside the
+/// observed ones are filled by `method`; observed texels are kept (Pix2PixHD
+/// also replaces the band its model names around the holes, or every texel).
+pub fn inpaint(coarse: Coarse, method: &Method) -> RgbaImage {
     match method {
-        Method::None => texture.clone(),
-        Method::Diffusion => diffuse(texture, observed, panels),
-        Method::Pix2PixHd(model) => model.complete(texture, observed, panels),
+        Method::None => coarse.texture.clone(),
+        Method::Diffusion => diffuse(coarse.texture, coarse.observed, coarse.panels),
+        Method::Pix2PixHd(model) => model.complete(coarse),
     }
 }

@@ -5,14 +5,24 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
 use cloth2tex_inpaint::network::features::NetworkInput;
-use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, INPUT_CHANNELS};
-use cloth2tex_inpaint::Pix2PixHd;
-use image::{GrayImage, Luma, Rgba, RgbaImage};
+use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, BASE_INPUTS};
+use cloth2tex_inpaint::{Coarse, Pix2PixHd};
+use image::{GrayImage, Luma, Rgb, RgbImage, Rgba, RgbaImage};
 
-const SMALL: GeneratorConfig = GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1 };
+const SMALL: GeneratorConfig = GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1, normals: true };
 
-/// A 24 x 20 texture with stripes, a panel with a margin and a hole in it.
-fn sample() -> (RgbaImage, GrayImage, GrayImage) {
+/// Phase I's images of one sample.
+struct Fixture(RgbaImage, GrayImage, GrayImage, RgbImage);
+
+impl Fixture {
+    fn coarse(&self) -> Coarse<'_> {
+        Coarse { texture: &self.0, observed: &self.1, panels: &self.2, normals: &self.3 }
+    }
+}
+
+/// A 24 x 20 texture with stripes, a panel with a margin and a hole in it,
+/// on a surface whose normal turns from left to right.
+fn sample() -> Fixture {
     let (w, h) = (24, 20);
     let panels = GrayImage::from_fn(w, h, |x, y| Luma([if (2..22).contains(&x) && (2..18).contains(&y) { 255 } else { 0 }]));
     let observed = GrayImage::from_fn(w, h, |x, y| {
@@ -27,19 +37,20 @@ fn sample() -> (RgbaImage, GrayImage, GrayImage) {
             Rgba([0, 0, 0, if panels.get_pixel(x, y)[0] > 0 { 255 } else { 0 }])
         }
     });
-    (texture, observed, panels)
+    let normals = RgbImage::from_fn(w, h, |x, _| Rgb([(x * 10) as u8, 128, 200]));
+    Fixture(texture, observed, panels, normals)
 }
 
 #[test]
 fn untrained_generator_returns_its_prefilled_input() {
     let device = Device::flex();
-    let (t, o, p) = sample();
+    let s = sample();
     let model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, 256, device);
-    let out = model.predict(&t, &o, &p);
-    let input = NetworkInput::new(&t, &o, &p, model.multiple());
+    let out = model.predict(s.coarse());
+    let input = model.input(s.coarse());
     assert_eq!(input.size, (20, 24), "already multiples of 4");
     for (x, y, q) in out.enumerate_pixels() {
-        if p.get_pixel(x, y)[0] > 0 {
+        if s.2.get_pixel(x, y)[0] > 0 {
             let e = input.prefilled.get_pixel(x, y);
             assert!((0..3).all(|c| (q[c] as i32 - e[c] as i32).abs() <= 1), "({x}, {y}): {q:?} vs {e:?}");
         }
@@ -49,11 +60,11 @@ fn untrained_generator_returns_its_prefilled_input() {
 #[test]
 fn textures_above_the_training_size_get_the_full_size_prefill_plus_a_scaled_correction() {
     let device = Device::flex();
-    let (t, o, p) = sample();
+    let s = sample();
     // Trained at 12: the 24 x 20 texture runs through the network at 12 x 10.
     let mut model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, 12, device);
-    let full = NetworkInput::new(&t, &o, &p, model.multiple()).prefilled;
-    let out = model.predict(&t, &o, &p);
+    let full = model.input(s.coarse()).prefilled;
+    let out = model.predict(s.coarse());
     assert_eq!(out.dimensions(), (24, 20));
     // The untrained network's correction is zero: the full-size prefill comes back exactly.
     for (x, y, q) in out.enumerate_pixels() {
@@ -61,24 +72,24 @@ fn textures_above_the_training_size_get_the_full_size_prefill_plus_a_scaled_corr
         assert!((0..3).all(|c| q[c] == e[c]), "({x}, {y}): {q:?} vs {e:?}");
     }
     model.resolution = 256;
-    assert_eq!(model.predict(&t, &o, &p).dimensions(), (24, 20));
+    assert_eq!(model.predict(s.coarse()).dimensions(), (24, 20));
 }
 
 #[test]
 fn sides_are_padded_to_the_stride_and_cropped_back() {
     let device = Device::flex();
-    let (t, o, p) = sample();
+    let s = sample();
     let cfg = GeneratorConfig { downsamplings: 3, ..SMALL };
     let model = Pix2PixHd::new(Generator::new(&cfg, &device), cfg, 1, 256, device);
-    assert_eq!(NetworkInput::new(&t, &o, &p, 8).size, (24, 24));
-    assert_eq!(model.complete(&t, &o, &p).dimensions(), (24, 20));
+    assert_eq!(NetworkInput::new(s.coarse(), 8, true).size, (24, 24));
+    assert_eq!(model.complete(s.coarse()).dimensions(), (24, 20));
 }
 
 #[test]
 fn discriminator_gives_features_per_layer_and_scale() {
     let device = Device::flex();
-    let d = Discriminator::new(&DiscriminatorConfig { input: INPUT_CHANNELS + 3, channels: 4, layers: 3, scales: 2 }, &device);
-    let out = d.forward(Tensor::zeros([1, INPUT_CHANNELS + 3, 64, 64], &device));
+    let d = Discriminator::new(&DiscriminatorConfig { input: SMALL.inputs() + 3, channels: 4, layers: 3, scales: 2 }, &device);
+    let out = d.forward(Tensor::zeros([1, SMALL.inputs() + 3, 64, 64], &device));
     assert_eq!(out.len(), 2);
     assert_eq!(out[0].len(), 5, "stem, 3 layers, score map");
     assert_eq!(out[0].last().unwrap().dims()[1], 1, "one score channel");
@@ -89,9 +100,9 @@ fn discriminator_gives_features_per_layer_and_scale() {
 fn trained(steps: usize) -> (Pix2PixHd, Vec<f32>) {
     let device = Device::flex().autodiff();
     device.seed(7);
-    let (t, o, p) = sample();
+    let s = sample();
     let mut g = Generator::new(&SMALL, &device);
-    let input = NetworkInput::new(&t, &o, &p, 4).tensor(&device);
+    let input = NetworkInput::new(s.coarse(), 4, true).tensor(&device);
     let truth = Tensor::<4>::ones([1, 3, 20, 24], &device) * 0.5;
     let mut opt = AdamConfig::new().init();
     let mut losses = Vec::new();
@@ -122,9 +133,9 @@ fn model_round_trips_through_safetensors() {
     model.save(&path).unwrap();
     let back = Pix2PixHd::load(&path).unwrap();
     assert_eq!((back.config, back.band, back.resolution), (SMALL, 2, 200));
-    let (t, o, p) = sample();
-    assert_eq!(model.predict(&t, &o, &p), back.predict(&t, &o, &p));
-    assert_ne!(model.predict(&t, &o, &p), NetworkInput::new(&t, &o, &p, 4).prefilled, "trained output differs from the input");
+    let s = sample();
+    assert_eq!(model.predict(s.coarse()), back.predict(s.coarse()));
+    assert_ne!(model.predict(s.coarse()), NetworkInput::new(s.coarse(), 4, true).prefilled, "trained output differs from the input");
     // Nonsense in the metadata (a training resolution of 0) is refused at loading.
     let device = Device::flex();
     Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 2, 0, device).save(&path).unwrap();
@@ -134,4 +145,25 @@ fn model_round_trips_through_safetensors() {
     let err = Pix2PixHd::load(&path).err().expect("a bad file fails").to_string();
     assert!(err.contains("m.safetensors") && err.contains("not a SafeTensors file"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_normals_are_three_more_input_channels_that_change_the_output() {
+    let s = sample();
+    let input = NetworkInput::new(s.coarse(), 4, true);
+    assert_eq!((input.channels, NetworkInput::new(s.coarse(), 4, false).channels), (BASE_INPUTS + 3, BASE_INPUTS));
+    // Channel 6 holds the normals' x in [-1, 1]: 10 per texel in 8 bits, inside the panels.
+    let (plane, at) = (20 * 24, |x: usize, y: usize| y * 24 + x);
+    assert!((input.values[BASE_INPUTS * plane + at(5, 5)] - (50.0 / 127.5 - 1.0)).abs() < 1e-6);
+    assert_eq!(input.values[BASE_INPUTS * plane + at(0, 0)], 0.0, "zero outside the panels");
+    let (model, _) = trained(3);
+    let mut flat = sample();
+    flat.3 = RgbImage::from_pixel(24, 20, Rgb([128, 128, 255]));
+    assert_ne!(model.predict(s.coarse()), model.predict(flat.coarse()), "a trained generator reads the normals");
+}
+
+#[test]
+fn model_files_without_the_normals_flag_read_as_generators_without_normals() {
+    let old: GeneratorConfig = serde_json::from_str(r#"{"channels":16,"downsamplings":3,"blocks":3}"#).unwrap();
+    assert_eq!((old.normals, old.inputs()), (false, BASE_INPUTS));
 }

@@ -146,6 +146,20 @@ impl Scene {
         Ok(())
     }
 
+    /// [`Scene::new`] in `look`'s studio: its occluding pose, if it has one
+    /// and the template has sleeves, replaces those two blendshape weights
+    /// (the variant stays the seed's); then [`Scene::in_studio`].
+    pub fn new_in_studio(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32, look: &StudioLook) -> Result<Self, SyntheticError> {
+        let scene = Scene::new(name, weights, seed, size)?;
+        let pose = look.occluding_pose(&scene.template.blendshapes);
+        if pose.is_empty() {
+            return Ok(scene.in_studio(look));
+        }
+        let mut posed: Vec<(String, f32)> = weights.iter().filter(|(n, _)| !pose.iter().any(|(p, _)| p == n)).cloned().collect();
+        posed.extend(pose);
+        Ok(Scene::new(name, &posed, seed, size)?.in_studio(look))
+    }
+
     /// The scene in `look`'s studio: the mesh wrinkled, the cameras
     /// jittered, the lights set.
     pub fn in_studio(self, look: &StudioLook) -> Scene {

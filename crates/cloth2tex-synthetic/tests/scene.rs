@@ -1,7 +1,8 @@
-//! Random scenes: every seed gives a valid garment, the same one each time.
+//! Random scenes: every seed gives a valid garment, the same one each time;
+//! studio scenes take their look's occluding pose.
 
 use cloth2tex_mesh::{library, BuildOptions, Template};
-use cloth2tex_synthetic::Scene;
+use cloth2tex_synthetic::{Scene, StudioLook};
 
 #[test]
 fn a_seed_whose_first_shape_crosses_itself_draws_again_from_the_seed() {
@@ -41,4 +42,19 @@ fn the_studio_look_shades_the_garment_about_as_bright_as_the_texture() {
         }
     }
     assert!(f.pixels().filter(|p| p[3] == 255).all(|p| p[0] == 160), "emission only is the texture itself");
+}
+
+#[test]
+fn a_studio_scene_takes_its_looks_occluding_pose_over_the_given_weights() {
+    let seed = (0..200).find(|&s| StudioLook::draw(s).occluding.is_some()).expect("a seed with an occluding pose");
+    let look = StudioLook::draw(seed);
+    let [lower, forward] = look.occluding.unwrap();
+    let given = [("sleeve_lower".to_string(), 0.1), ("sleeve_raise".to_string(), 0.4)];
+    let scene = Scene::new_in_studio("tshirt", &given, Some(3), 64, &look).unwrap();
+    let w = &scene.pose.blendshapes;
+    assert_eq!((w["sleeve_lower"], w["sleeve_forward"], w["sleeve_raise"]), (lower, forward, 0.4));
+    assert!(scene.lights.is_some());
+    // A skirt has no sleeves to pose: the weights stay as drawn.
+    let skirt = Scene::new_in_studio("skirt", &[], Some(3), 64, &look).unwrap();
+    assert_eq!(skirt.pose.blendshapes, Scene::new("skirt", &[], Some(3), 64).unwrap().pose.blendshapes);
 }

@@ -4,7 +4,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use cloth2tex_fit::{write_labelme, Event, Fit, Fitter, Report, View};
-use cloth2tex_inpaint::{inpaint, Method};
+use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_mesh::{io, Panel, Template};
 use image::{GrayImage, RgbaImage};
 
@@ -74,7 +74,8 @@ impl Garment {
         let coarse = fit.texture.clone();
         let inpainting = method.map(|m| {
             let start = Instant::now();
-            fit.texture = inpaint(&coarse, &fit.observed, &panels(&coarse), m);
+            let normals = fit.normal_map();
+            fit.texture = inpaint(Coarse { texture: &coarse, observed: &fit.observed, panels: &panels(&coarse), normals: &normals }, m);
             Inpainting { method: m.name(), seconds: start.elapsed().as_secs_f64() }
         });
         Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default() }

@@ -1,5 +1,6 @@
 //! Training pairs in memory: the generator's input (built once per sample)
-//! and the ground truth, as tensors, with a seeded horizontal flip.
+//! and the ground truth, as tensors, with a seeded horizontal flip (which
+//! also turns the normals' x component around).
 
 use std::path::Path;
 
@@ -7,7 +8,7 @@ use anyhow::{anyhow, Result};
 use burn::prelude::*;
 use cloth2tex_inpaint::dataset::{samples, Sample};
 use cloth2tex_inpaint::network::features::{from_image, NetworkInput};
-use cloth2tex_inpaint::network::generator::INPUT_CHANNELS;
+use cloth2tex_inpaint::network::generator::BASE_INPUTS;
 use image::imageops::{self, FilterType};
 use image::{GrayImage, RgbaImage};
 
@@ -24,14 +25,22 @@ pub struct Pair {
 }
 
 impl Pair {
-    /// Tensors `(input [1,6,H,W], truth [1,3,H,W], panels [1,1,H,W])`, mirrored left-right if `flip`.
+    /// Tensors `(input [1,C,H,W], truth [1,3,H,W], panels [1,1,H,W])`,
+    /// mirrored left-right if `flip`.
     pub fn tensors(&self, flip: bool, device: &Device) -> (Tensor<4>, Tensor<4>, Tensor<4>) {
         let (h, w) = self.input.size;
         let t = |v: &Vec<f32>, c: usize| {
             let t = Tensor::<4>::from_data(TensorData::new(v.clone(), [1, c, h, w]), device);
             if flip { t.flip([3]) } else { t }
         };
-        (t(&self.input.values, INPUT_CHANNELS), t(&self.truth, 3), t(&self.panels, 1))
+        let channels = self.input.channels;
+        let mut input = t(&self.input.values, channels);
+        if flip && channels > BASE_INPUTS {
+            // A mirrored garment's normals point the other way along x.
+            let signs: Vec<f32> = (0..channels).map(|c| if c == BASE_INPUTS { -1.0 } else { 1.0 }).collect();
+            input = input * Tensor::<4>::from_data(TensorData::new(signs, [1, channels, 1, 1]), device);
+        }
+        (input, t(&self.truth, 3), t(&self.panels, 1))
     }
 }
 
@@ -50,22 +59,24 @@ fn at_most(images: Sample, side: Option<u32>) -> Sample {
     let Some(side) = side.filter(|&s| s < w.max(h)) else { return images };
     let (nw, nh) = ((w * side / w.max(h)).max(1), (h * side / w.max(h)).max(1));
     let colour = |i: &RgbaImage| imageops::resize(i, nw, nh, FilterType::Triangle);
+    let normals = imageops::resize(&images.normals, nw, nh, FilterType::Triangle);
     let mask = |m: &GrayImage| {
         let mut m = imageops::resize(m, nw, nh, FilterType::Triangle);
         m.pixels_mut().for_each(|p| p[0] = if p[0] > 127 { 255 } else { 0 });
         m
     };
-    Sample { fine: colour(&images.fine), coarse: colour(&images.coarse), observed: mask(&images.observed), panels: mask(&images.panels) }
+    Sample { fine: colour(&images.fine), coarse: colour(&images.coarse), observed: mask(&images.observed), panels: mask(&images.panels), normals }
 }
 
-/// Loads every finished sample of the set in `dir`, scaled down to
-/// `resolution` where given, calling `each` after each.
-pub fn load(dir: &Path, multiple: usize, resolution: Option<u32>, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
+/// Loads every finished sample of the set in `dir` as the input of a
+/// generator of stride `multiple` that reads the normals if `normals`,
+/// scaled down to `resolution` where given, calling `each` after each.
+pub fn load(dir: &Path, multiple: usize, normals: bool, resolution: Option<u32>, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
     let list = samples(dir).map_err(|e| anyhow!(e))?;
     let mut out = Vec::with_capacity(list.len());
     for s in list {
         let images = at_most(Sample::load(&s.dir).map_err(|e| anyhow!(e))?, resolution);
-        let input = NetworkInput::new(&images.coarse, &images.observed, &images.panels, multiple);
+        let input = NetworkInput::new(images.phase1(), multiple, normals);
         let truth = from_image(&images.fine, input.size);
         let panels = panel_values(&images.panels, input.size);
         out.push(Pair { input, truth, panels, images });

@@ -19,7 +19,7 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use clap::Parser;
 use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
-use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, INPUT_CHANNELS};
+use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig};
 use cloth2tex_inpaint::network::model::DEFAULT_RESOLUTION;
 use cloth2tex_inpaint::Pix2PixHd;
 use cloth2tex_mesh::spec::SplitMix64;
@@ -53,6 +53,14 @@ struct Args {
     /// Weight of the feature-matching term.
     #[arg(long, default_value_t = 10.0)]
     feature_matching: f32,
+    /// Weight of the adversarial and feature-matching terms together (0:
+    /// the discriminator is not run, the generator learns from L1 alone).
+    #[arg(long, default_value_t = 1.0)]
+    adversarial: f32,
+    /// Train a generator without the normal-map input (as models made
+    /// before it), for comparison.
+    #[arg(long)]
+    no_normals: bool,
     /// Generator: channels of the first layer (1-64; at most 512 at the bottleneck).
     #[arg(long, default_value_t = GeneratorConfig::default().channels)]
     channels: usize,
@@ -74,6 +82,7 @@ struct Args {
     /// Train at this texture side (16-4096): larger samples are scaled
     /// down as they load. The model then completes larger textures at this
     /// size and scales its correction up (a quarter of the work per halving).
+    /// A `--val` set is scored at its own size, the way the model is used.
     #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
     resolution: Option<u32>,
     /// Continue the run in `--out` from its last checkpoint.
@@ -127,11 +136,16 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run(args: Args) -> Result<()> {
-    let gconf = GeneratorConfig { channels: args.channels, downsamplings: args.downsamplings, blocks: args.blocks };
-    let dconf = DiscriminatorConfig { input: INPUT_CHANNELS + 3, channels: args.d_channels, layers: 3, scales: 2 };
+    let select_band = args.select_band.as_deref().map(Pix2PixHd::load).transpose()?;
+    let gconf = match &select_band {
+        Some(model) => model.config,
+        None => GeneratorConfig { channels: args.channels, downsamplings: args.downsamplings, blocks: args.blocks, normals: !args.no_normals },
+    };
+    let dconf = DiscriminatorConfig { input: gconf.inputs() + 3, channels: args.d_channels, layers: 3, scales: 2 };
     gconf.check().map_err(anyhow::Error::msg)?;
-    if !(args.lr.is_finite() && args.lr > 0.0) || !(args.l1.is_finite() && args.l1 >= 0.0) || !(args.feature_matching.is_finite() && args.feature_matching >= 0.0) {
-        bail!("--lr must be a finite number > 0, --l1 and --feature-matching finite numbers >= 0");
+    let weights = [args.l1, args.feature_matching, args.adversarial];
+    if !(args.lr.is_finite() && args.lr > 0.0) || !weights.iter().all(|w| w.is_finite() && *w >= 0.0) {
+        bail!("--lr must be a finite number > 0, --l1, --feature-matching and --adversarial finite numbers >= 0");
     }
     if !(1..=64).contains(&args.d_channels) || args.epochs > 10_000 {
         bail!("--d-channels must lie in 1-64 and --epochs in 1-10000");
@@ -143,12 +157,14 @@ fn run(args: Args) -> Result<()> {
 
     let loading = bar(0, "loading");
     let mut tick = || loading.inc(1);
-    let load_train = |tick: &mut dyn FnMut()| data::load(&args.data, multiple, args.resolution, tick).with_context(|| format!("training set {}", args.data.display()));
+    let load_train =
+        |tick: &mut dyn FnMut()| data::load(&args.data, multiple, gconf.normals, args.resolution, tick).with_context(|| format!("training set {}", args.data.display()));
     let (mut train, val) = match &args.val {
         // Choosing a model's band needs only the validation set.
         Some(v) => {
-            let val = data::load(v, multiple, args.resolution, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
-            (if args.select_band.is_some() { Vec::new() } else { load_train(&mut tick)? }, val)
+            // Scored at its own size, as the model will be used (`Pix2PixHd::predict` scales).
+            let val = data::load(v, multiple, gconf.normals, None, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
+            (if select_band.is_some() { Vec::new() } else { load_train(&mut tick)? }, val)
         }
         None => {
             let all = load_train(&mut tick)?;
@@ -175,8 +191,7 @@ fn run(args: Args) -> Result<()> {
     println!("{} training and {} validation samples", train.len(), val.len());
 
     std::fs::create_dir_all(args.out.join("samples")).with_context(|| format!("{}: cannot create", args.out.display()))?;
-    if let Some(path) = &args.select_band {
-        let mut model = Pix2PixHd::load(path)?;
+    if let Some(mut model) = select_band {
         let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join("samples/select_band.png"))?;
         model.band = band;
         model.save(&args.out.join("model.safetensors"))?;
@@ -211,26 +226,33 @@ fn run(args: Args) -> Result<()> {
         for &i in &order {
             let (x, y, m) = train[i].tensors(rng.next_u64() & 1 == 1, &device);
             let fake = generator.forward(x.clone());
+            let l1 = losses::masked_l1(fake.clone(), y.clone(), m);
+            let mut loss_g = l1.clone() * args.l1;
+            let mut terms = [0.0, 0.0, 0.0, l1.clone().into_scalar::<f32>() as f64];
 
-            // Discriminator: real -> 1, generated -> 0.
-            let real_out = discriminator.forward(Tensor::cat(vec![x.clone(), y.clone()], 1));
-            let real_features: Vec<Vec<Tensor<4>>> = real_out.iter().map(|s| s.iter().map(|t| t.clone().detach()).collect()).collect();
-            let fake_out = discriminator.forward(Tensor::cat(vec![x.clone(), fake.clone().detach()], 1));
-            let loss_d = (losses::lsgan(&real_out, 1.0) + losses::lsgan(&fake_out, 0.0)) * 0.5;
-            let grads = GradientsParams::from_grads(loss_d.backward(), &discriminator);
-            discriminator = opt_d.step(lr, discriminator, grads);
+            if args.adversarial > 0.0 {
+                // Discriminator: real -> 1, generated -> 0.
+                let real_out = discriminator.forward(Tensor::cat(vec![x.clone(), y], 1));
+                let real_features: Vec<Vec<Tensor<4>>> = real_out.iter().map(|s| s.iter().map(|t| t.clone().detach()).collect()).collect();
+                let fake_out = discriminator.forward(Tensor::cat(vec![x.clone(), fake.clone().detach()], 1));
+                let loss_d = (losses::lsgan(&real_out, 1.0) + losses::lsgan(&fake_out, 0.0)) * 0.5;
+                terms[0] = loss_d.clone().into_scalar::<f32>() as f64;
+                let grads = GradientsParams::from_grads(loss_d.backward(), &discriminator);
+                discriminator = opt_d.step(lr, discriminator, grads);
 
-            // Generator: fool the updated discriminator, match its features, L1 in the panels.
-            let fake_out = discriminator.forward(Tensor::cat(vec![x, fake.clone()], 1));
-            let gan = losses::lsgan(&fake_out, 1.0);
-            let fm = losses::feature_matching(&fake_out, &real_features);
-            let l1 = losses::masked_l1(fake, y, m);
-            let loss_g = gan.clone() + fm.clone() * args.feature_matching + l1.clone() * args.l1;
+                // Generator: fool the updated discriminator and match its features.
+                let fake_out = discriminator.forward(Tensor::cat(vec![x, fake], 1));
+                let gan = losses::lsgan(&fake_out, 1.0);
+                let fm = losses::feature_matching(&fake_out, &real_features);
+                terms[1] = gan.clone().into_scalar::<f32>() as f64;
+                terms[2] = fm.clone().into_scalar::<f32>() as f64;
+                loss_g = loss_g + (gan + fm * args.feature_matching) * args.adversarial;
+            }
             let grads = GradientsParams::from_grads(loss_g.backward(), &generator);
             generator = opt_g.step(lr, generator, grads);
 
-            for (s, t) in sums.iter_mut().zip([loss_d, gan, fm, l1]) {
-                *s += t.into_scalar::<f32>() as f64;
+            for (s, t) in sums.iter_mut().zip(terms) {
+                *s += t;
             }
             progress.inc(1);
             progress.set_message(format!("{:.2} samples/s", progress.position() as f64 / start.elapsed().as_secs_f64()));

@@ -46,7 +46,8 @@ pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Resul
     let mut shown: Vec<(RgbaImage, Vec<RgbaImage>, RgbaImage)> = Vec::new();
     for p in val {
         let i = &p.images;
-        let out = model.predict_input(&p.input);
+        // As in use: a set larger than the model's training size is completed at that size.
+        let out = model.predict(i.phase1());
         let done: Vec<RgbaImage> = BANDS.iter().map(|&b| apply(&i.coarse, &out, &i.observed, &i.panels, b)).collect();
         for (s, d) in per_band.iter_mut().zip(&done) {
             add(s, &cloth2tex_eval::score(d, &i.fine, &i.panels), val.len());

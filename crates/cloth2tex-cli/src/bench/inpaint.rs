@@ -5,10 +5,11 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use cloth2tex_fit::texture::UvRaster;
-use cloth2tex_inpaint::{inpaint, Method};
+use cloth2tex_fit::texture::{normal_map, UvRaster};
+use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_mesh::{BuildOptions, Template};
 use cloth2tex_synthetic::pattern_texture;
+use glam::Vec3;
 use image::{GrayImage, Luma};
 
 /// Median milliseconds per `size` x `size` texture of each method in `names`.
@@ -28,13 +29,15 @@ pub fn run(names: &[crate::inpaint_args::InpaintArg], model: Option<&Path>, size
             p.0 = [0, 0, 0, if panels.get_pixel(x, y)[0] > 127 { 255 } else { 0 }];
         }
     }
+    let normals = normal_map(&t.mesh, [Vec3::Z, Vec3::NEG_Z], size);
+    let coarse = Coarse { texture: &texture, observed: &observed, panels: &panels, normals: &normals };
     let mut out = Vec::new();
     for n in names {
         let method: Method = n.method(model)?;
         let times: Vec<f64> = (0..runs.max(1))
             .map(|_| {
                 let start = Instant::now();
-                inpaint(&texture, &observed, &panels, &method);
+                inpaint(coarse, &method);
                 start.elapsed().as_secs_f64() * 1e3
             })
             .collect();

@@ -11,7 +11,7 @@ use anyhow::Result;
 use cloth2tex_eval::compose;
 use cloth2tex_fit::{FitConfig, Fitter};
 use cloth2tex_inpaint::blend::{apply, WHOLE};
-use cloth2tex_inpaint::{diffuse, Pix2PixHd};
+use cloth2tex_inpaint::{diffuse, Coarse, Pix2PixHd};
 use cloth2tex_metrics::psnr_masked;
 use cloth2tex_mesh::{library, BuildOptions, Template};
 use cloth2tex_raster::{render, Material, RenderOptions, Shading};
@@ -43,8 +43,8 @@ enum Completion {
     Network(u32),
 }
 
-/// A method compared: its name, its label on the grids (capital letters
-/// only) and what it does.
+/// A method compared: its name, its label on the grids (capitals, digits
+/// and points only) and what it does.
 struct Compared {
     name: String,
     label: &'static str,
@@ -81,7 +81,8 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let coarse = &fit.texture;
         let panels = cloth2tex::panels(coarse);
-        let network = model.predict(coarse, &fit.observed, &panels);
+        let normals = fit.normal_map();
+        let network = model.predict(Coarse { texture: coarse, observed: &fit.observed, panels: &panels, normals: &normals });
         let (views, masks) = ([&front, &back], [&front_mask, &back_mask]);
         let mut psnr = Vec::new();
         let mut row_pictures = vec![thumb(&views[0].image)];
@@ -102,7 +103,7 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         row_pictures.extend(textures);
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
         let labels: Vec<String> = std::iter::once(pair.replace(['/', '-', '_'], " ").to_uppercase())
-            .chain(list.iter().map(|m| format!("RENDER {}", m.label)))
+            .chain(list.iter().zip(&psnr).map(|(m, (_, p))| format!("RENDER {} {p:.2} DB", m.label)))
             .chain(list.iter().map(|m| format!("TEXTURE {}", m.label)))
             .collect();
         let row_grid = grid(&row_pictures, &labels);

@@ -1,14 +1,17 @@
 //! Images to and from the generator's tensors. The input stacks the coarse
 //! texture with its holes pre-filled by the UV-constrained diffusion (so a
 //! hole carries a smooth guess instead of black), the observed-texel mask,
-//! the UV panel mask and the layout's edge map (panel boundaries), all in
-//! [-1, 1]; sides are padded up to a multiple of the network's stride.
+//! the UV panel mask and the layout's edge map (panel boundaries), and for a
+//! generator that reads them the fitted surface's normals (so it can tell
+//! baked light from print), all in [-1, 1]; sides are padded up to a
+//! multiple of the network's stride.
 
 use burn::prelude::*;
 use image::{GrayImage, Rgba, RgbaImage};
 
-use super::generator::INPUT_CHANNELS;
+use super::generator::BASE_INPUTS;
 use crate::diffusion::diffuse;
+use crate::Coarse;
 
 /// Texels of `mask` (> 127) with a 4-neighbour outside it: the panel outlines.
 pub fn edges(mask: &GrayImage) -> GrayImage {
@@ -21,11 +24,13 @@ pub fn edges(mask: &GrayImage) -> GrayImage {
     })
 }
 
-/// The network's input for one texture, as `[6, H', W']` values, with
+/// The network's input for one texture, as `[C, H', W']` values, with
 /// `(H', W')` the padded size (multiples of `multiple`).
 pub struct NetworkInput {
     /// Channel-major values in [-1, 1].
     pub values: Vec<f32>,
+    /// Channels: [`BASE_INPUTS`], plus 3 with the normals.
+    pub channels: usize,
     /// Padded height and width.
     pub size: (usize, usize),
     /// The pre-filled texture (the diffusion result), at the original size.
@@ -33,13 +38,15 @@ pub struct NetworkInput {
 }
 
 impl NetworkInput {
-    /// Builds the input of `texture` with its `observed` texels inside `panels`.
-    pub fn new(texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage, multiple: usize) -> Self {
+    /// Builds the input of Phase I's result `coarse`, with its normals if `normals`.
+    pub fn new(coarse: Coarse, multiple: usize, normals: bool) -> Self {
+        let Coarse { texture, observed, panels, normals: normal_map } = coarse;
         let prefilled = diffuse(texture, observed, panels);
         let outline = edges(panels);
         let (w, h) = (texture.width() as usize, texture.height() as usize);
         let (pw, ph) = (w.div_ceil(multiple) * multiple, h.div_ceil(multiple) * multiple);
-        let mut values = vec![-1f32; INPUT_CHANNELS * pw * ph];
+        let channels = BASE_INPUTS + if normals { 3 } else { 0 };
+        let mut values = vec![-1f32; channels * pw * ph];
         let plane = pw * ph;
         for y in 0..h {
             for x in 0..w {
@@ -53,15 +60,21 @@ impl NetworkInput {
                 for (k, f) in flags.into_iter().enumerate() {
                     values[(3 + k) * plane + i] = if f { 1.0 } else { -1.0 };
                 }
+                if normals {
+                    let n = normal_map.get_pixel(x as u32, y as u32);
+                    for c in 0..3 {
+                        values[(BASE_INPUTS + c) * plane + i] = if inside { n[c] as f32 / 127.5 - 1.0 } else { 0.0 };
+                    }
+                }
             }
         }
-        NetworkInput { values, size: (ph, pw), prefilled }
+        NetworkInput { values, channels, size: (ph, pw), prefilled }
     }
 
-    /// The input as a `[1, 6, H', W']` tensor.
+    /// The input as a `[1, C, H', W']` tensor.
     pub fn tensor(&self, device: &Device) -> Tensor<4> {
         let (h, w) = self.size;
-        Tensor::from_data(TensorData::new(self.values.clone(), [1, INPUT_CHANNELS, h, w]), device)
+        Tensor::from_data(TensorData::new(self.values.clone(), [1, self.channels, h, w]), device)
     }
 }
 

@@ -12,8 +12,8 @@ use burn::tensor::activation::{relu, tanh};
 use burn::tensor::ops::PadMode;
 use serde::{Deserialize, Serialize};
 
-/// Channels of the generator's input: pre-filled RGB, observed mask, panel mask, layout edges.
-pub const INPUT_CHANNELS: usize = 6;
+/// Channels of every generator's input: pre-filled RGB, observed mask, panel mask, layout edges.
+pub const BASE_INPUTS: usize = 6;
 
 /// Shape of a generator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -24,9 +24,18 @@ pub struct GeneratorConfig {
     pub downsamplings: usize,
     /// Residual blocks at the bottleneck.
     pub blocks: usize,
+    /// Whether the input also holds the fitted surface's normals (3 more
+    /// channels). Model files from before it read as `false`.
+    #[serde(default)]
+    pub normals: bool,
 }
 
 impl GeneratorConfig {
+    /// Channels of the input.
+    pub fn inputs(&self) -> usize {
+        BASE_INPUTS + if self.normals { 3 } else { 0 }
+    }
+
     /// Checks the shape against bounds that keep the weights to a few
     /// hundred MB: channels 1-64, downsamplings 1-5, at most 512 channels at
     /// the bottleneck, 0-16 blocks.
@@ -45,7 +54,7 @@ impl GeneratorConfig {
 impl Default for GeneratorConfig {
     /// The shipped model's shape: small enough to train on a CPU.
     fn default() -> Self {
-        GeneratorConfig { channels: 16, downsamplings: 3, blocks: 3 }
+        GeneratorConfig { channels: 16, downsamplings: 3, blocks: 3, normals: true }
     }
 }
 
@@ -127,7 +136,7 @@ impl Generator {
     /// A freshly initialised generator on `device` (seed the device first for determinism).
     pub fn new(config: &GeneratorConfig, device: &Device) -> Self {
         let c = config.channels;
-        let stem = ConvNormRelu { conv: conv(INPUT_CHANNELS, c, 7, 1, 0, device), norm: norm(c, device), reflect: 3 };
+        let stem = ConvNormRelu { conv: conv(config.inputs(), c, 7, 1, 0, device), norm: norm(c, device), reflect: 3 };
         let down = (0..config.downsamplings)
             .map(|i| {
                 let ci = c << i;

@@ -12,7 +12,7 @@ use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbaImage};
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
 use crate::blend::{apply, WHOLE};
-use crate::diffuse;
+use crate::{diffuse, Coarse};
 
 /// Metadata key of the generator's shape.
 const CONFIG_KEY: &str = "generator";
@@ -121,19 +121,20 @@ impl Pix2PixHd {
     /// through the network at the training size, and the network's
     /// correction (output minus input) is scaled up bilinearly and added:
     /// the scale the network learnt, and a quarter of the work at 512.
-    pub fn predict(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
-        let (w, h) = texture.dimensions();
+    pub fn predict(&self, coarse: Coarse) -> RgbaImage {
+        let (w, h) = coarse.texture.dimensions();
         let scale = self.resolution as f32 / w.max(h) as f32;
         if scale >= 1.0 {
-            return self.predict_input(&NetworkInput::new(texture, observed, panels, self.multiple()));
+            return self.predict_input(&self.input(coarse));
         }
         // Only the full-size pre-fill is needed here, not a full-size network input.
-        let prefilled = diffuse(texture, observed, panels);
+        let prefilled = diffuse(coarse.texture, coarse.observed, coarse.panels);
         let (sw, sh) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
         let shrink = |m: &GrayImage| threshold(&imageops::resize(m, sw, sh, FilterType::Triangle));
-        let small_panels = shrink(panels);
-        let small =
-            NetworkInput::new(&imageops::resize(&prefilled, sw, sh, FilterType::Triangle), &shrink(observed), &small_panels, self.multiple());
+        let (small_panels, small_observed) = (shrink(coarse.panels), shrink(coarse.observed));
+        let (small_texture, small_normals) =
+            (imageops::resize(&prefilled, sw, sh, FilterType::Triangle), imageops::resize(coarse.normals, sw, sh, FilterType::Triangle));
+        let small = self.input(Coarse { texture: &small_texture, observed: &small_observed, panels: &small_panels, normals: &small_normals });
         let out = self.forward(&small);
         let plane = small.size.0 * small.size.1;
         let correction = Rgb32FImage::from_fn(sw, sh, |x, y| {
@@ -150,7 +151,12 @@ impl Pix2PixHd {
         done
     }
 
-    /// The raw network output for an input already built (built with [`Pix2PixHd::multiple`]).
+    /// The network's input for `coarse`.
+    pub fn input(&self, coarse: Coarse) -> NetworkInput {
+        NetworkInput::new(coarse, self.multiple(), self.config.normals)
+    }
+
+    /// The raw network output for an input already built (by [`Pix2PixHd::input`]).
     pub fn predict_input(&self, input: &NetworkInput) -> RgbaImage {
         to_image(&self.forward(input), input.size, input.prefilled.width(), input.prefilled.height())
     }
@@ -165,9 +171,9 @@ impl Pix2PixHd {
     /// mask (holes and the band around them), then bilateral-filtered there;
     /// or, for band [`WHOLE`], on every panel texel. (Set `band` first to
     /// try another.)
-    pub fn complete(&self, texture: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
-        let out = self.predict(texture, observed, panels);
-        apply(texture, &out, observed, panels, self.band)
+    pub fn complete(&self, coarse: Coarse) -> RgbaImage {
+        let out = self.predict(coarse);
+        apply(coarse.texture, &out, coarse.observed, coarse.panels, self.band)
     }
 }
 
