@@ -63,7 +63,9 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     assert!(stdout.contains("5 training and 1 validation samples"), "a tenth held out: {stdout}");
     let rows = log_rows(&run);
     assert_eq!(rows.len(), 3, "header and one row per epoch: {rows:?}");
-    assert!(rows[0].starts_with("epoch,lr,loss_d"));
+    assert!(rows[0].starts_with("epoch,lr,loss_d") && rows[0].ends_with("whole_ssim,whole_psnr"), "{}", rows[0]);
+    let whole: f64 = rows[1].rsplit(',').nth(1).unwrap().parse().unwrap();
+    assert!((0.0..=1.0).contains(&whole), "the whole-texture blend's SSIM every epoch: {}", rows[1]);
     let second: Vec<&str> = rows[2].split(',').collect();
     assert_eq!(second[1].parse::<f64>().unwrap(), 1e-4, "linear decay over the last two epochs: half the rate in the last");
     for f in ["model.safetensors", "samples/epoch_001.png", "samples/epoch_002.png", "checkpoint/state.json", "checkpoint/optim_generator.bin"] {

@@ -192,7 +192,7 @@ fn run(args: Args) -> Result<()> {
 
     std::fs::create_dir_all(args.out.join("samples")).with_context(|| format!("{}: cannot create", args.out.display()))?;
     if let Some(mut model) = select_band {
-        let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join("samples/select_band.png"))?;
+        let validate::Validation { band, best: scores, .. } = validate::epoch(&model, &val, args.grid, &args.out.join("samples/select_band.png"))?;
         model.band = band;
         model.save(&args.out.join("model.safetensors"))?;
         let ns = validate::baseline(&val);
@@ -263,7 +263,8 @@ fn run(args: Args) -> Result<()> {
 
         let side = train.first().map_or(DEFAULT_RESOLUTION, |p| p.images.fine.width().max(p.images.fine.height()));
         let mut model = Pix2PixHd::new(generator.valid(), gconf, 0, side, Device::flex());
-        let (band, scores) = validate::epoch(&model, &val, args.grid, &args.out.join(format!("samples/epoch_{:03}.png", epoch + 1)))?;
+        let validate::Validation { band, best: scores, whole } =
+            validate::epoch(&model, &val, args.grid, &args.out.join(format!("samples/epoch_{:03}.png", epoch + 1)))?;
         model.band = band;
         let best = scores.ssim > state.best_ssim;
         if best {
@@ -284,12 +285,16 @@ fn run(args: Args) -> Result<()> {
             ns_psnr: baseline.psnr,
             seconds,
             samples_per_second: n / seconds,
+            whole_ssim: whole.ssim,
+            whole_psnr: whole.psnr,
         })?;
         println!(
-            "epoch {}: val SSIM {:.4} PSNR {:.2} dB with band {band} (ns {:.4} / {:.2}){}, {:.2} samples/s",
+            "epoch {}: val SSIM {:.4} PSNR {:.2} dB with band {band} (whole {:.4} / {:.2}, ns {:.4} / {:.2}){}, {:.2} samples/s",
             epoch + 1,
             scores.ssim,
             scores.psnr,
+            whole.ssim,
+            whole.psnr,
             baseline.ssim,
             baseline.psnr,
             if best { ", best so far" } else { "" },

@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use cloth2tex_inpaint::blend::{apply, BANDS};
+use cloth2tex_inpaint::blend::{apply, BANDS, WHOLE};
 use cloth2tex_inpaint::Pix2PixHd;
 use image::{imageops, Rgba, RgbaImage};
 use serde::Serialize;
@@ -38,10 +38,20 @@ pub fn baseline(val: &[Pair]) -> Scores {
     s
 }
 
-/// Scores `model` on `val` for every residual-mask band of [`BANDS`];
-/// returns the best band and its scores, and writes a grid (coarse |
-/// completed | truth) of the first `rows` samples to `grid`.
-pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Result<(u32, Scores)> {
+/// Scores of one validation pass.
+pub struct Validation {
+    /// The best band of [`BANDS`] (by SSIM).
+    pub band: u32,
+    /// Its scores.
+    pub best: Scores,
+    /// The scores with [`WHOLE`], to follow how much light the network takes out.
+    pub whole: Scores,
+}
+
+/// Scores `model` on `val` for every residual-mask band of [`BANDS`],
+/// and writes a grid (coarse | completed with the best band | truth) of
+/// the first `rows` samples to `grid`.
+pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Result<Validation> {
     let mut per_band = [Scores::default(); BANDS.len()];
     let mut shown: Vec<(RgbaImage, Vec<RgbaImage>, RgbaImage)> = Vec::new();
     for p in val {
@@ -68,7 +78,8 @@ pub fn epoch(model: &Pix2PixHd, val: &[Pair], rows: usize, grid: &Path) -> Resul
         }
         out.save(grid).with_context(|| format!("{}: cannot write", grid.display()))?;
     }
-    Ok((BANDS[best], per_band[best]))
+    let whole = BANDS.iter().position(|&b| b == WHOLE).expect("WHOLE is a band");
+    Ok(Validation { band: BANDS[best], best: per_band[best], whole: per_band[whole] })
 }
 
 /// One line of `log.csv`.
@@ -87,6 +98,8 @@ pub struct Row {
     pub ns_psnr: f64,
     pub seconds: f64,
     pub samples_per_second: f64,
+    pub whole_ssim: f64,
+    pub whole_psnr: f64,
 }
 
 /// The CSV training log.
@@ -94,7 +107,7 @@ pub struct Log {
     file: std::fs::File,
 }
 
-const HEADER: &str = "epoch,lr,loss_d,loss_gan,loss_fm,loss_l1,val_ssim,val_psnr,band,ns_ssim,ns_psnr,seconds,samples_per_second";
+const HEADER: &str = "epoch,lr,loss_d,loss_gan,loss_fm,loss_l1,val_ssim,val_psnr,band,ns_ssim,ns_psnr,seconds,samples_per_second,whole_ssim,whole_psnr";
 
 impl Log {
     /// Opens `path`, appending when resuming.
