@@ -34,9 +34,16 @@ impl Method {
             Method::Pix2PixHd(_) => "pix2pixhd",
         }
     }
+
+    /// Whether the method reads [`Coarse::normals`] (a model trained with them).
+    pub fn reads_normals(&self) -> bool {
+        matches!(self, Method::Pix2PixHd(model) if model.config.normals)
+    }
 }
 
-/// Phase I's result as Phase II reads it; all four images have one size.
+/// Phase I's result as Phase II reads it; the images have one size, but
+/// the normals may be left empty (0 x 0) for a method that does not read
+/// them ([`Method::reads_normals`]), since making them costs a UV raster.
 #[derive(Clone, Copy)]
 pub struct Coarse<'a> {
     /// The recovered texture.

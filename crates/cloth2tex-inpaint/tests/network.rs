@@ -1,12 +1,14 @@
 //! The Pix2PixHD pieces: shapes, the untrained generator's identity start,
 //! SafeTensors round trip, and that a few L1 steps fit one sample.
 
+use std::sync::Arc;
+
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
 use cloth2tex_inpaint::network::features::NetworkInput;
 use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, BASE_INPUTS};
-use cloth2tex_inpaint::{Coarse, Pix2PixHd};
+use cloth2tex_inpaint::{Coarse, Method, Pix2PixHd};
 use image::{GrayImage, Luma, Rgb, RgbImage, Rgba, RgbaImage};
 
 const SMALL: GeneratorConfig = GeneratorConfig { channels: 4, downsamplings: 2, blocks: 1, normals: true };
@@ -166,4 +168,20 @@ fn the_normals_are_three_more_input_channels_that_change_the_output() {
 fn model_files_without_the_normals_flag_read_as_generators_without_normals() {
     let old: GeneratorConfig = serde_json::from_str(r#"{"channels":16,"downsamplings":3,"blocks":3}"#).unwrap();
     assert_eq!((old.normals, old.inputs()), (false, BASE_INPUTS));
+}
+
+#[test]
+fn a_generator_without_normals_completes_a_texture_whose_normals_were_left_empty() {
+    let device = Device::flex();
+    let plain = GeneratorConfig { normals: false, ..SMALL };
+    let mut s = sample();
+    s.3 = RgbImage::new(0, 0);
+    // At the training size, and above it (run at 12 and scaled up).
+    for resolution in [256, 12] {
+        let model = Pix2PixHd::new(Generator::new(&plain, &Device::flex()), plain, 1, resolution, Device::flex());
+        assert!(!Method::Pix2PixHd(Arc::new(model.clone())).reads_normals());
+        assert_eq!(model.complete(s.coarse()).dimensions(), (24, 20));
+    }
+    let reads = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 1, 256, device);
+    assert!(Method::Pix2PixHd(Arc::new(reads)).reads_normals() && !Method::Diffusion.reads_normals());
 }

@@ -6,7 +6,7 @@ use std::time::Instant;
 use cloth2tex_fit::{write_labelme, Event, Fit, Fitter, Report, View};
 use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_mesh::{io, Panel, Template};
-use image::{GrayImage, RgbaImage};
+use image::{GrayImage, RgbImage, RgbaImage};
 
 use crate::page::Page;
 use crate::staging::{save_png, staged};
@@ -74,7 +74,7 @@ impl Garment {
         let coarse = fit.texture.clone();
         let inpainting = method.map(|m| {
             let start = Instant::now();
-            let normals = fit.normal_map();
+            let normals = if m.reads_normals() { fit.normal_map() } else { RgbImage::new(0, 0) };
             fit.texture = inpaint(Coarse { texture: &coarse, observed: &fit.observed, panels: &panels(&coarse), normals: &normals }, m);
             Inpainting { method: m.name(), seconds: start.elapsed().as_secs_f64() }
         });

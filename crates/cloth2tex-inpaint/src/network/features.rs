@@ -41,6 +41,7 @@ impl NetworkInput {
     /// Builds the input of Phase I's result `coarse`, with its normals if `normals`.
     pub fn new(coarse: Coarse, multiple: usize, normals: bool) -> Self {
         let Coarse { texture, observed, panels, normals: normal_map } = coarse;
+        assert!(!normals || normal_map.dimensions() == texture.dimensions(), "the generator reads normals: they must have the texture's size");
         let prefilled = diffuse(texture, observed, panels);
         let outline = edges(panels);
         let (w, h) = (texture.width() as usize, texture.height() as usize);

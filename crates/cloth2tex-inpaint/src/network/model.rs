@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use burn::prelude::*;
 use burn::store::{ModuleSnapshot, SafetensorsStore};
 use image::imageops::{self, FilterType};
-use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbaImage};
+use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbImage, RgbaImage};
 
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
@@ -132,8 +132,8 @@ impl Pix2PixHd {
         let (sw, sh) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
         let shrink = |m: &GrayImage| threshold(&imageops::resize(m, sw, sh, FilterType::Triangle));
         let (small_panels, small_observed) = (shrink(coarse.panels), shrink(coarse.observed));
-        let (small_texture, small_normals) =
-            (imageops::resize(&prefilled, sw, sh, FilterType::Triangle), imageops::resize(coarse.normals, sw, sh, FilterType::Triangle));
+        let small_texture = imageops::resize(&prefilled, sw, sh, FilterType::Triangle);
+        let small_normals = if self.config.normals { imageops::resize(coarse.normals, sw, sh, FilterType::Triangle) } else { RgbImage::new(0, 0) };
         let small = self.input(Coarse { texture: &small_texture, observed: &small_observed, panels: &small_panels, normals: &small_normals });
         let out = self.forward(&small);
         let plane = small.size.0 * small.size.1;
