@@ -13,6 +13,7 @@ use cloth2tex_eval::{score, tps_texture, Scores, TpsView};
 use cloth2tex_fit::texture::normal_map;
 use cloth2tex_fit::View;
 use cloth2tex_inpaint::blend::WHOLE;
+use cloth2tex_inpaint::dataset::load_normals;
 use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_synthetic::Scene;
 use glam::Vec3;
@@ -143,7 +144,7 @@ fn recover(dir: &Path, meta: &serde_json::Value, methods: &[String]) -> Result<V
             "phase1" => {
                 let tex = load(&dir.join("coarse.png"))?.to_rgba8();
                 let observed = load(&dir.join("observed_mask.png"))?.to_luma8();
-                let normals = load(&dir.join("normals.png"))?.to_rgb8();
+                let normals = load_normals(dir).map_err(anyhow::Error::msg)?;
                 out.push((m.clone(), tex, observed, normals, meta["seconds"]["phase1"].as_f64().unwrap_or(0.0)));
             }
             "tps" => {

@@ -51,9 +51,7 @@ impl Sample {
             coarse: open(&dir.join("coarse.png"))?.to_rgba8(),
             observed: open(&dir.join("observed_mask.png"))?.to_luma8(),
             panels: open(&dir.join("uv_mask.png"))?.to_luma8(),
-            normals: open(&dir.join("normals.png"))
-                .map_err(|e| format!("{e}: the set predates the normal maps; make it again with `cargo xtask gen-data`"))?
-                .to_rgb8(),
+            normals: load_normals(dir)?,
         };
         let size = s.fine.dimensions();
         if [s.coarse.dimensions(), s.observed.dimensions(), s.panels.dimensions(), s.normals.dimensions()].iter().any(|d| *d != size) {
@@ -66,6 +64,11 @@ impl Sample {
     pub fn phase1(&self) -> Coarse<'_> {
         Coarse { texture: &self.coarse, observed: &self.observed, panels: &self.panels, normals: &self.normals }
     }
+}
+
+/// The sample in `dir`'s `normals.png`, with a hint for sets made before it.
+pub fn load_normals(dir: &Path) -> Result<RgbImage, String> {
+    Ok(open(&dir.join("normals.png")).map_err(|e| format!("{e}: the set predates the normal maps; make it again with `cargo xtask gen-data`"))?.to_rgb8())
 }
 
 /// The finished samples listed in `data/manifest.jsonl`.
