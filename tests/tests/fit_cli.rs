@@ -22,6 +22,7 @@ fn example_fit_writes_every_output() {
     }
     let r = report(&dir);
     assert_eq!(r["inpainting"]["method"], "pix2pixhd", "the shipped model is the default");
+    assert_eq!(r["inpainting"]["delit"], true, "the shipped model takes the photos' light out");
     for k in 0..2 {
         let iou = r["iou"][k].as_f64().unwrap();
         // The example is the template itself, posed: the fit must hug it.
@@ -125,6 +126,7 @@ fn out_of_range_conflicting_or_misspelt_options_are_refused() {
     let (obj, lm) = (obj.to_str().unwrap(), lm.to_str().unwrap());
     let args = ["fit", "--front", "f.jpg", "--back", "b.jpg", "--category", "tshirt", "--template", obj, "--template-landmarks", lm, "--out", o];
     assert_fails_with(&run(&args), &["category `tshirt`", "mine.obj", "not both"]);
+    assert_fails_with(&run(&["fit", "--example", "tshirt", "--out", o, "--inpaint", "ns", "--keep-light"]), &["--keep-light", "pix2pixhd"]);
     let manifest = dir.join("items.csv");
     std::fs::write(&manifest, "front,back,categroy\nf.jpg,b.jpg,tshirt\n").unwrap();
     assert_fails_with(&run(&["batch", manifest.to_str().unwrap(), "--out", o]), &["items.csv", "line 2", "unknown field `categroy`"]);

@@ -14,6 +14,7 @@ use cloth2tex_fit::texture::normal_map;
 use cloth2tex_fit::View;
 use cloth2tex_inpaint::blend::WHOLE;
 use cloth2tex_inpaint::dataset::load_normals;
+use cloth2tex_inpaint::delight::delight;
 use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_synthetic::Scene;
 use glam::Vec3;
@@ -46,6 +47,11 @@ pub struct EvalArgs {
     /// model's: 0-256 (the paper's blend), or `whole` (every panel texel).
     #[arg(long, value_parser = parse_band)]
     band: Option<u32>,
+    /// Also run each inpainting on the texture with its baked light taken
+    /// out first (rows `METHOD+delight`; a model that delights does it
+    /// itself and has no such row).
+    #[arg(long)]
+    delight: bool,
     /// Also fit the real pairs of this catalog folder (laid out as
     /// `<category>/<id>/{front,back}.jpg` + masks + landmarks) and report their fit figures.
     #[arg(long)]
@@ -219,23 +225,32 @@ pub fn run(args: EvalArgs) -> Result<()> {
         }
         let mut tiles = vec![shown];
         for (rec, tex, observed, normals, secs) in recover(dir, meta, &args.methods)? {
-            for m in &methods {
+            let coarse = Coarse { texture: &tex, observed: &observed, panels: &panels, normals: &normals };
+            let delit = args.delight.then(|| {
                 let start = Instant::now();
-                let done = inpaint(Coarse { texture: &tex, observed: &observed, panels: &panels, normals: &normals }, m);
-                let seconds = secs + start.elapsed().as_secs_f64();
+                (delight(coarse).0, start.elapsed().as_secs_f64())
+            });
+            let inputs = std::iter::once((&tex, "", 0.0)).chain(delit.as_ref().map(|(t, s)| (t, "+delight", *s)));
+            // A model that delights does it itself: it is not given delit textures.
+            let runs = inputs.flat_map(|i| methods.iter().map(move |m| (i, m))).filter(|((_, suffix, _), m)| suffix.is_empty() || !m.delights());
+            for ((tex, suffix, delight_seconds), m) in runs {
+                let start = Instant::now();
+                let done = inpaint(Coarse { texture: tex, ..coarse }, m);
+                let seconds = secs + delight_seconds + start.elapsed().as_secs_f64();
+                let name = format!("{}{suffix}", m.name());
                 let s = score(&done, &truth, &panels);
                 per_sample.push(SampleRow {
                     id: meta["id"].as_str().unwrap_or("?").into(),
                     category: category.clone(),
                     recovery: rec.clone(),
-                    inpainting: m.name().into(),
+                    inpainting: name.clone(),
                     ssim: s.ssim,
                     psnr: s.psnr,
                 });
                 for cat in [category.clone(), "all".to_string()] {
-                    acc.entry((rec.clone(), m.name().to_string(), cat)).or_default().add(&s, seconds);
+                    acc.entry((rec.clone(), name.clone(), cat)).or_default().add(&s, seconds);
                 }
-                if matches!(m, Method::None) || std::ptr::eq(m, methods.last().expect("a method")) {
+                if (suffix.is_empty() && matches!(m, Method::None)) || std::ptr::eq(m, methods.last().expect("a method")) {
                     tiles.push(done);
                 }
             }

@@ -45,6 +45,11 @@ pub struct InpaintArgs {
     /// A Pix2PixHD model file of your own (default: the shipped model, built in).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
+    /// Keep the photos' light in the texture: the network does not take
+    /// out the shading it reads from the fitted surface (the shipped model
+    /// does by default; see docs/method.md, Phase II).
+    #[arg(long)]
+    pub keep_light: bool,
 }
 
 impl InpaintArgs {
@@ -53,6 +58,10 @@ impl InpaintArgs {
         if self.model.is_some() && self.inpaint != InpaintArg::Pix2PixHd {
             bail!("--model is a Pix2PixHD model: it goes with --inpaint pix2pixhd");
         }
-        self.inpaint.inpaint(self.model.as_deref())
+        if self.keep_light && self.inpaint != InpaintArg::Pix2PixHd {
+            bail!("--keep-light goes with --inpaint pix2pixhd: `ns` and `none` keep the light anyway");
+        }
+        let inpaint = self.inpaint.inpaint(self.model.as_deref())?;
+        Ok(if self.keep_light { inpaint.keeping_light()? } else { inpaint })
     }
 }

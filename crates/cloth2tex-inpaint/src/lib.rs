@@ -3,6 +3,7 @@
 
 pub mod blend;
 pub mod dataset;
+pub mod delight;
 mod diffusion;
 pub mod network;
 
@@ -37,7 +38,13 @@ impl Method {
 
     /// Whether the method reads [`Coarse::normals`] (a model trained with them).
     pub fn reads_normals(&self) -> bool {
-        matches!(self, Method::Pix2PixHd(model) if model.config.normals)
+        matches!(self, Method::Pix2PixHd(model) if model.config.normals || model.delight)
+    }
+
+    /// Whether the method takes baked light out of the texture itself (a
+    /// model trained on delit textures, [`delight`]).
+    pub fn delights(&self) -> bool {
+        matches!(self, Method::Pix2PixHd(model) if model.delight)
     }
 }
 

@@ -5,6 +5,8 @@ use std::sync::Arc;
 
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
+use cloth2tex_inpaint::blend::WHOLE;
+use cloth2tex_inpaint::delight::delight;
 use cloth2tex_inpaint::network::discriminator::{Discriminator, DiscriminatorConfig};
 use cloth2tex_inpaint::network::features::NetworkInput;
 use cloth2tex_inpaint::network::generator::{Generator, GeneratorConfig, BASE_INPUTS};
@@ -128,13 +130,14 @@ fn a_few_l1_steps_fit_one_sample() {
 
 #[test]
 fn model_round_trips_through_safetensors() {
-    let (model, _) = trained(3);
+    let (mut model, _) = trained(3);
+    model.delight = true;
     let dir = std::env::temp_dir().join(format!("cloth2tex-inpaint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("m.safetensors");
     model.save(&path).unwrap();
     let back = Pix2PixHd::load(&path).unwrap();
-    assert_eq!((back.config, back.band, back.resolution), (SMALL, 2, 200));
+    assert_eq!((back.config, back.band, back.resolution, back.delight), (SMALL, 2, 200, true));
     let s = sample();
     assert_eq!(model.predict(s.coarse()), back.predict(s.coarse()));
     assert_ne!(model.predict(s.coarse()), NetworkInput::new(s.coarse(), 4, true).prefilled, "trained output differs from the input");
@@ -162,6 +165,33 @@ fn the_normals_are_three_more_input_channels_that_change_the_output() {
     let mut flat = sample();
     flat.3 = RgbImage::from_pixel(24, 20, Rgb([128, 128, 255]));
     assert_ne!(model.predict(s.coarse()), model.predict(flat.coarse()), "a trained generator reads the normals");
+}
+
+#[test]
+fn a_model_that_delights_gives_its_network_the_texture_with_the_light_taken_out() {
+    let device = Device::flex();
+    let mut s = sample();
+    // Light falling off to the right, where the surface turns away.
+    for (x, _, p) in s.0.enumerate_pixels_mut() {
+        let f = 1.0 - x as f32 / 40.0;
+        (0..3).for_each(|c| p[c] = (p[c] as f32 * f).round() as u8);
+    }
+    let mut model = Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, WHOLE, 256, device);
+    assert!(!model.delight, "a new model keeps the light");
+    let lit = model.complete(s.coarse());
+    model.delight = true;
+    assert!(Method::Pix2PixHd(Arc::new(model.clone())).delights());
+    let delit = model.complete(s.coarse());
+    let (expected, shading) = delight(s.coarse());
+    assert!(shading.is_some(), "enough texels to fit the shading");
+    // The untrained generator returns its input: the whole blend shows what it was given.
+    let mut changed = 0;
+    for (x, y, p) in delit.enumerate_pixels().filter(|(x, y, _)| s.1.get_pixel(*x, *y)[0] > 0) {
+        let e = expected.get_pixel(x, y);
+        assert!((0..3).all(|c| (p[c] as i32 - e[c] as i32).abs() <= 1), "({x}, {y}): {p:?} vs {e:?}");
+        changed += (p != lit.get_pixel(x, y)) as usize;
+    }
+    assert!(changed > 100, "{changed} observed texels changed by the delighting");
 }
 
 #[test]

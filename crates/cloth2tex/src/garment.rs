@@ -20,6 +20,8 @@ const THUMB_HEIGHT: u32 = 160;
 pub struct Inpainting {
     /// The method's name (`pix2pixhd`, `ns`, `none`).
     pub method: &'static str,
+    /// Whether it took the photos' light out of the texture.
+    pub delit: bool,
     /// Seconds it took.
     pub seconds: f64,
 }
@@ -76,7 +78,7 @@ impl Garment {
             let start = Instant::now();
             let normals = if m.reads_normals() { fit.normal_map() } else { RgbImage::new(0, 0) };
             fit.texture = inpaint(Coarse { texture: &coarse, observed: &fit.observed, panels: &panels(&coarse), normals: &normals }, m);
-            Inpainting { method: m.name(), seconds: start.elapsed().as_secs_f64() }
+            Inpainting { method: m.name(), delit: m.delights(), seconds: start.elapsed().as_secs_f64() }
         });
         Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default() }
     }
@@ -95,7 +97,7 @@ impl Garment {
     pub fn report_json(&self) -> serde_json::Value {
         let mut report = serde_json::to_value(&self.fit.report).expect("the report serialises");
         if let Some(p) = &self.inpainting {
-            report["inpainting"] = serde_json::json!({"method": p.method, "seconds": p.seconds});
+            report["inpainting"] = serde_json::json!({"method": p.method, "delit": p.delit, "seconds": p.seconds});
         }
         report
     }

@@ -40,6 +40,21 @@ impl Inpaint {
         Ok(Inpaint::Model(Arc::new(Pix2PixHd::load(path.as_ref())?)))
     }
 
+    /// The same choice with the photos' light kept in the texture: a
+    /// Pix2PixHD model that delights ([`Pix2PixHd::delight`], as the
+    /// shipped one does) is told not to. The other methods keep it anyway.
+    pub fn keeping_light(self) -> Result<Self, Error> {
+        Ok(match self {
+            Inpaint::Pix2PixHd | Inpaint::Model(_) => {
+                let Method::Pix2PixHd(model) = self.method()? else { unreachable!("a Pix2PixHD choice") };
+                let mut model = (*model).clone();
+                model.delight = false;
+                Inpaint::Model(Arc::new(model))
+            }
+            other => other,
+        })
+    }
+
     /// The method, its model loaded.
     pub fn method(&self) -> Result<Method, Error> {
         Ok(match self {

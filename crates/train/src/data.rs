@@ -7,8 +7,9 @@ use std::path::Path;
 use anyhow::{anyhow, Result};
 use burn::prelude::*;
 use cloth2tex_inpaint::dataset::{samples, Sample};
+use cloth2tex_inpaint::delight::delight as delit;
 use cloth2tex_inpaint::network::features::{from_image, NetworkInput};
-use cloth2tex_inpaint::network::generator::BASE_INPUTS;
+use cloth2tex_inpaint::network::generator::{GeneratorConfig, BASE_INPUTS};
 use image::imageops::{self, FilterType};
 use image::{GrayImage, RgbaImage};
 
@@ -69,14 +70,17 @@ fn at_most(images: Sample, side: Option<u32>) -> Sample {
 }
 
 /// Loads every finished sample of the set in `dir` as the input of a
-/// generator of stride `multiple` that reads the normals if `normals`,
+/// generator of shape `config`, its coarse texture delit if `delight`,
 /// scaled down to `resolution` where given, calling `each` after each.
-pub fn load(dir: &Path, multiple: usize, normals: bool, resolution: Option<u32>, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
+pub fn load(dir: &Path, config: &GeneratorConfig, delight: bool, resolution: Option<u32>, each: &mut dyn FnMut()) -> Result<Vec<Pair>> {
     let list = samples(dir).map_err(|e| anyhow!(e))?;
     let mut out = Vec::with_capacity(list.len());
     for s in list {
-        let images = at_most(Sample::load(&s.dir).map_err(|e| anyhow!(e))?, resolution);
-        let input = NetworkInput::new(images.phase1(), multiple, normals);
+        let mut images = at_most(Sample::load(&s.dir).map_err(|e| anyhow!(e))?, resolution);
+        if delight {
+            images.coarse = delit(images.phase1()).0;
+        }
+        let input = NetworkInput::new(images.phase1(), 1 << config.downsamplings, config.normals);
         let truth = from_image(&images.fine, input.size);
         let panels = panel_values(&images.panels, input.size);
         out.push(Pair { input, truth, panels, images });

@@ -61,6 +61,10 @@ struct Args {
     /// before it), for comparison.
     #[arg(long)]
     no_normals: bool,
+    /// Train on the coarse textures as Phase I left them, the light baked
+    /// in, instead of delit (`cloth2tex_inpaint::delight`), for comparison.
+    #[arg(long)]
+    keep_light: bool,
     /// Generator: channels of the first layer (1-64; at most 512 at the bottleneck).
     #[arg(long, default_value_t = GeneratorConfig::default().channels)]
     channels: usize,
@@ -141,6 +145,8 @@ fn run(args: Args) -> Result<()> {
         Some(model) => model.config,
         None => GeneratorConfig { channels: args.channels, downsamplings: args.downsamplings, blocks: args.blocks, normals: !args.no_normals },
     };
+    // Whether the network reads delit textures: as the model chosen from was trained, or as asked.
+    let delight = select_band.as_ref().map_or(!args.keep_light, |m| m.delight);
     let dconf = DiscriminatorConfig { input: gconf.inputs() + 3, channels: args.d_channels, layers: 3, scales: 2 };
     gconf.check().map_err(anyhow::Error::msg)?;
     let weights = [args.l1, args.feature_matching, args.adversarial];
@@ -153,17 +159,16 @@ fn run(args: Args) -> Result<()> {
     if args.epochs == 0 || args.decay_epochs > args.epochs {
         bail!("--epochs must be at least 1 and at least --decay-epochs");
     }
-    let multiple = 1 << gconf.downsamplings;
 
     let loading = bar(0, "loading");
     let mut tick = || loading.inc(1);
     let load_train =
-        |tick: &mut dyn FnMut()| data::load(&args.data, multiple, gconf.normals, args.resolution, tick).with_context(|| format!("training set {}", args.data.display()));
+        |tick: &mut dyn FnMut()| data::load(&args.data, &gconf, delight, args.resolution, tick).with_context(|| format!("training set {}", args.data.display()));
     let (mut train, val) = match &args.val {
         // Choosing a model's band needs only the validation set.
         Some(v) => {
             // Scored at its own size, as the model will be used (`Pix2PixHd::predict` scales).
-            let val = data::load(v, multiple, gconf.normals, None, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
+            let val = data::load(v, &gconf, delight, None, &mut tick).with_context(|| format!("validation set {}", v.display()))?;
             (if select_band.is_some() { Vec::new() } else { load_train(&mut tick)? }, val)
         }
         None => {
@@ -263,6 +268,7 @@ fn run(args: Args) -> Result<()> {
 
         let side = train.first().map_or(DEFAULT_RESOLUTION, |p| p.images.fine.width().max(p.images.fine.height()));
         let mut model = Pix2PixHd::new(generator.valid(), gconf, 0, side, Device::flex());
+        model.delight = delight;
         let validate::Validation { band, best: scores, whole } =
             validate::epoch(&model, &val, args.grid, &args.out.join(format!("samples/epoch_{:03}.png", epoch + 1)))?;
         model.band = band;

@@ -11,6 +11,7 @@ use anyhow::Result;
 use cloth2tex_eval::compose;
 use cloth2tex_fit::{FitConfig, Fitter};
 use cloth2tex_inpaint::blend::{apply, WHOLE};
+use cloth2tex_inpaint::delight::delight;
 use cloth2tex_inpaint::{diffuse, Coarse, Pix2PixHd};
 use cloth2tex_metrics::psnr_masked;
 use cloth2tex_mesh::{library, BuildOptions, Template};
@@ -39,8 +40,9 @@ enum Completion {
     Nothing,
     /// The diffusion baseline.
     Ns,
-    /// The network's output, blended with this band.
-    Network(u32),
+    /// The network's output, blended with this band into the coarse
+    /// texture, delit first where `delit`.
+    Network { band: u32, delit: bool },
 }
 
 /// A method compared: its name, its label on the grids (capitals, digits
@@ -51,17 +53,25 @@ struct Compared {
     completion: Completion,
 }
 
-/// The methods compared: none, ns, the network with the model's band and,
-/// where that is not the paper's blend, with the paper's (band 0).
+/// The methods compared: none, ns, the network as the model is used and,
+/// where that is not the paper's blend (a model that delights, or band
+/// [`WHOLE`]), the paper's: band 0 on the texture with its light kept.
 fn methods(model: &Pix2PixHd) -> Vec<Compared> {
-    let own = if model.band == WHOLE { "NETWORK EVERYWHERE" } else { "NETWORK IN HOLES" };
+    let delit = model.delight;
+    let own = match (delit, model.band == WHOLE) {
+        (true, _) => "NETWORK DELIT",
+        (false, true) => "NETWORK EVERYWHERE",
+        (false, false) => "NETWORK IN HOLES",
+    };
+    let name = format!("pix2pixhd (band {}{})", model.band, if delit { ", delit" } else { "" });
     let mut m = vec![
         Compared { name: "none".into(), label: "NONE", completion: Completion::Nothing },
         Compared { name: "ns".into(), label: "NS", completion: Completion::Ns },
-        Compared { name: format!("pix2pixhd (band {})", model.band), label: own, completion: Completion::Network(model.band) },
+        Compared { name, label: own, completion: Completion::Network { band: model.band, delit } },
     ];
-    if model.band == WHOLE {
-        m.push(Compared { name: "pix2pixhd (paper's blend, band 0)".into(), label: "NETWORK IN HOLES", completion: Completion::Network(0) });
+    if delit || model.band == WHOLE {
+        let completion = Completion::Network { band: 0, delit: false };
+        m.push(Compared { name: "pix2pixhd (paper's blend, band 0)".into(), label: "NETWORK IN HOLES", completion });
     }
     m
 }
@@ -82,7 +92,10 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         let coarse = &fit.texture;
         let panels = cloth2tex::panels(coarse);
         let normals = fit.normal_map();
-        let network = model.predict(Coarse { texture: coarse, observed: &fit.observed, panels: &panels, normals: &normals });
+        let lit = Coarse { texture: coarse, observed: &fit.observed, panels: &panels, normals: &normals };
+        let delit = delight(lit).0;
+        // The network's output for the texture with its light kept, and taken out.
+        let network: [RgbaImage; 2] = [lit, Coarse { texture: &delit, ..lit }].map(|c| model.predict(c));
         let (views, masks) = ([&front, &back], [&front_mask, &back_mask]);
         let mut psnr = Vec::new();
         let mut row_pictures = vec![thumb(&views[0].image)];
@@ -91,7 +104,8 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
             let texture = match m.completion {
                 Completion::Nothing => coarse.clone(),
                 Completion::Ns => diffuse(coarse, &fit.observed, &panels),
-                Completion::Network(band) => apply(coarse, &network, &fit.observed, &panels, band),
+                Completion::Network { band, delit: false } => apply(coarse, &network[0], &fit.observed, &panels, band),
+                Completion::Network { band, delit: true } => apply(&delit, &network[1], &fit.observed, &panels, band),
             };
             let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
             let renders: Vec<_> = (0..2).map(|i| compose(&render(&fit.mesh, &fit.cameras[i], &opts), [255; 3])).collect();

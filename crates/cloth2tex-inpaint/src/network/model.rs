@@ -12,6 +12,7 @@ use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbImage, RgbaImage};
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
 use crate::blend::{apply, WHOLE};
+use crate::delight::delight;
 use crate::{diffuse, Coarse};
 
 /// Metadata key of the generator's shape.
@@ -22,6 +23,10 @@ const BAND_KEY: &str = "band";
 
 /// Metadata key of the texture side the network was trained at.
 const RESOLUTION_KEY: &str = "resolution";
+
+/// Metadata key of whether the model delights its input ("true"; absent
+/// in model files from before it: "false").
+const DELIGHT_KEY: &str = "delight";
 
 /// Training texture side assumed for model files without [`RESOLUTION_KEY`].
 pub const DEFAULT_RESOLUTION: u32 = 256;
@@ -64,13 +69,18 @@ pub struct Pix2PixHd {
     /// Texture side it was trained at: larger textures are completed at
     /// this size and the network's correction is scaled up.
     pub resolution: u32,
+    /// Whether [`Pix2PixHd::complete`] takes the baked light out of the
+    /// texture first ([`crate::delight`]), as for the textures the model
+    /// was trained on. False from [`Pix2PixHd::new`]; may be switched off
+    /// to keep the photos' light.
+    pub delight: bool,
     device: Device,
 }
 
 impl Pix2PixHd {
     /// Wraps a generator (for instance one being trained).
     pub fn new(generator: Generator, config: GeneratorConfig, band: u32, resolution: u32, device: Device) -> Self {
-        Pix2PixHd { generator, config, band, resolution, device }
+        Pix2PixHd { generator, config, band, resolution, delight: false, device }
     }
 
     /// Loads a model saved by [`Pix2PixHd::save`] onto the Flex CPU backend.
@@ -87,6 +97,7 @@ impl Pix2PixHd {
         let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| error(path, format!("bad `{CONFIG_KEY}` metadata: {e}")))?;
         let band = meta[BAND_KEY].as_str().and_then(|b| b.parse().ok()).ok_or_else(|| error(path, format!("no `{BAND_KEY}` metadata")))?;
         let resolution = meta[RESOLUTION_KEY].as_str().and_then(|r| r.parse().ok()).unwrap_or(DEFAULT_RESOLUTION);
+        let delight = meta[DELIGHT_KEY].as_str() == Some("true");
         // Nonsense in the metadata is refused before it sizes tensors or images.
         config.check().map_err(|e| error(path, e))?;
         let multiple = 1u32 << config.downsamplings;
@@ -97,7 +108,7 @@ impl Pix2PixHd {
         let mut generator = Generator::new(&config, &device);
         let mut store = SafetensorsStore::from_bytes(Some(bytes));
         generator.load_from(&mut store).map_err(|e| error(path, format!("weights do not fit the generator: {e:?}")))?;
-        Ok(Pix2PixHd { generator, config, band, resolution, device })
+        Ok(Pix2PixHd { generator, config, band, resolution, delight, device })
     }
 
     /// Saves the generator's weights and shape as SafeTensors.
@@ -107,6 +118,7 @@ impl Pix2PixHd {
             .metadata(CONFIG_KEY, config)
             .metadata(BAND_KEY, self.band.to_string())
             .metadata(RESOLUTION_KEY, self.resolution.to_string())
+            .metadata(DELIGHT_KEY, self.delight.to_string())
             .overwrite(true);
         self.generator.save_into(&mut store).map_err(|e| error(path, format!("cannot write: {e:?}")))
     }
@@ -116,7 +128,9 @@ impl Pix2PixHd {
         1 << self.config.downsamplings
     }
 
-    /// The raw network output for `texture` (before blending). A texture
+    /// The raw network output for `coarse` as given (before blending; a
+    /// model that delights expects it delit, as [`Pix2PixHd::complete`]
+    /// gives it). A texture
     /// larger than [`Pix2PixHd::resolution`] is pre-filled at full size, run
     /// through the network at the training size, and the network's
     /// correction (output minus input) is scaled up bilinearly and added:
@@ -171,7 +185,14 @@ impl Pix2PixHd {
     /// mask (holes and the band around them), then bilateral-filtered there;
     /// or, for band [`WHOLE`], on every panel texel. (Set `band` first to
     /// try another.)
+    /// A model that delights ([`Pix2PixHd::delight`]) takes the light out
+    /// of the texture first, observed texels included.
     pub fn complete(&self, coarse: Coarse) -> RgbaImage {
+        let delit = self.delight.then(|| delight(coarse).0);
+        let coarse = match &delit {
+            Some(texture) => Coarse { texture, ..coarse },
+            None => coarse,
+        };
         let out = self.predict(coarse);
         apply(coarse.texture, &out, coarse.observed, coarse.panels, self.band)
     }
