@@ -104,6 +104,7 @@ fn gen_data_makes_a_complete_resumable_deterministic_set() {
     let mut methods: Vec<&str> = report["rows"].as_array().unwrap().iter().filter(|r| r["category"] == "all").map(|r| r["inpainting"].as_str().unwrap()).collect();
     methods.sort();
     assert_eq!(methods, ["none", "none+delight", "ns", "ns+delight", "pix2pixhd"]);
+    assert!(eval.join("delight_tshirt.png").is_file(), "the delighting is pictured");
     let page = std::fs::read_to_string(eval.join("report.html")).unwrap();
     assert!(page.contains("<table>") && page.contains("grid_tshirt.png"), "{page}");
     common::check_page(&eval.join("report.html"), "table");

@@ -49,7 +49,8 @@ pub struct EvalArgs {
     band: Option<u32>,
     /// Also run each inpainting on the texture with its baked light taken
     /// out first (rows `METHOD+delight`; a model that delights does it
-    /// itself and has no such row).
+    /// itself and has no such row), and picture it per category
+    /// (`delight_CATEGORY.png`: Phase I's texture | delit | truth).
     #[arg(long)]
     delight: bool,
     /// Also fit the real pairs of this catalog folder (laid out as
@@ -213,6 +214,8 @@ pub fn run(args: EvalArgs) -> Result<()> {
         .with_prefix("eval");
     let mut acc: BTreeMap<(String, String, String), Acc> = BTreeMap::new();
     let mut grids: BTreeMap<String, RgbaImage> = BTreeMap::new();
+    // With --delight: Phase I's texture, delit, and the truth, per category.
+    let mut delight_grids: BTreeMap<String, RgbaImage> = BTreeMap::new();
     let mut per_sample = Vec::new();
     for (dir, meta) in &list {
         let category = meta["category"].as_str().unwrap_or("?").to_string();
@@ -230,6 +233,9 @@ pub fn run(args: EvalArgs) -> Result<()> {
                 let start = Instant::now();
                 (delight(coarse).0, start.elapsed().as_secs_f64())
             });
+            if let (Some((d, _)), "phase1") = (&delit, rec.as_str()) {
+                delight_grids.entry(category.clone()).or_insert_with(|| grid(&[tex.clone(), d.clone(), tiles[0].clone()]));
+            }
             let inputs = std::iter::once((&tex, "", 0.0)).chain(delit.as_ref().map(|(t, s)| (t, "+delight", *s)));
             // A model that delights does it itself: it is not given delit textures.
             let runs = inputs.flat_map(|i| methods.iter().map(move |m| (i, m))).filter(|((_, suffix, _), m)| suffix.is_empty() || !m.delights());
@@ -267,6 +273,9 @@ pub fn run(args: EvalArgs) -> Result<()> {
     staged(&args.out, |dir| -> Result<()> {
         for (cat, g) in &grids {
             g.save(dir.join(format!("grid_{cat}.png")))?;
+        }
+        for (cat, g) in &delight_grids {
+            g.save(dir.join(format!("delight_{cat}.png")))?;
         }
         let doc = serde_json::json!({"data": args.data, "rows": rows, "real": real, "samples": per_sample});
         std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&doc)?)?;
