@@ -85,7 +85,7 @@ fn sides_are_padded_to_the_stride_and_cropped_back() {
     let s = sample();
     let cfg = GeneratorConfig { downsamplings: 3, ..SMALL };
     let model = Pix2PixHd::new(Generator::new(&cfg, &device), cfg, 1, 256, device);
-    assert_eq!(NetworkInput::new(s.coarse(), 8, true).size, (24, 24));
+    assert_eq!(NetworkInput::new(s.coarse(), &cfg).size, (24, 24));
     assert_eq!(model.complete(s.coarse()).dimensions(), (24, 20));
 }
 
@@ -106,7 +106,7 @@ fn trained(steps: usize) -> (Pix2PixHd, Vec<f32>) {
     device.seed(7);
     let s = sample();
     let mut g = Generator::new(&SMALL, &device);
-    let input = NetworkInput::new(s.coarse(), 4, true).tensor(&device);
+    let input = NetworkInput::new(s.coarse(), &SMALL).tensor(&device);
     let truth = Tensor::<4>::ones([1, 3, 20, 24], &device) * 0.5;
     let mut opt = AdamConfig::new().init();
     let mut losses = Vec::new();
@@ -140,7 +140,7 @@ fn model_round_trips_through_safetensors() {
     assert_eq!((back.config, back.band, back.resolution, back.delight), (SMALL, 2, 200, true));
     let s = sample();
     assert_eq!(model.predict(s.coarse()), back.predict(s.coarse()));
-    assert_ne!(model.predict(s.coarse()), NetworkInput::new(s.coarse(), 4, true).prefilled, "trained output differs from the input");
+    assert_ne!(model.predict(s.coarse()), NetworkInput::new(s.coarse(), &SMALL).prefilled, "trained output differs from the input");
     // Nonsense in the metadata (a training resolution of 0) is refused at loading.
     let device = Device::flex();
     Pix2PixHd::new(Generator::new(&SMALL, &device), SMALL, 2, 0, device).save(&path).unwrap();
@@ -155,8 +155,9 @@ fn model_round_trips_through_safetensors() {
 #[test]
 fn the_normals_are_three_more_input_channels_that_change_the_output() {
     let s = sample();
-    let input = NetworkInput::new(s.coarse(), 4, true);
-    assert_eq!((input.channels, NetworkInput::new(s.coarse(), 4, false).channels), (BASE_INPUTS + 3, BASE_INPUTS));
+    let input = NetworkInput::new(s.coarse(), &SMALL);
+    let plain = GeneratorConfig { normals: false, ..SMALL };
+    assert_eq!((input.channels, NetworkInput::new(s.coarse(), &plain).channels), (BASE_INPUTS + 3, BASE_INPUTS));
     // Channel 6 holds the normals' x in [-1, 1]: 10 per texel in 8 bits, inside the panels.
     let (plane, at) = (20 * 24, |x: usize, y: usize| y * 24 + x);
     assert!((input.values[BASE_INPUTS * plane + at(5, 5)] - (50.0 / 127.5 - 1.0)).abs() < 1e-6);

@@ -80,7 +80,7 @@ pub fn load(dir: &Path, config: &GeneratorConfig, delight: bool, resolution: Opt
         if delight {
             images.coarse = delit(images.phase1()).0;
         }
-        let input = NetworkInput::new(images.phase1(), 1 << config.downsamplings, config.normals);
+        let input = NetworkInput::new(images.phase1(), config);
         let truth = from_image(&images.fine, input.size);
         let panels = panel_values(&images.panels, input.size);
         out.push(Pair { input, truth, panels, images });

@@ -93,9 +93,14 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
         let panels = cloth2tex::panels(coarse);
         let normals = fit.normal_map();
         let lit = Coarse { texture: coarse, observed: &fit.observed, panels: &panels, normals: &normals };
-        let delit = delight(lit).0;
-        // The network's output for the texture with its light kept, and taken out.
-        let network: [RgbaImage; 2] = [lit, Coarse { texture: &delit, ..lit }].map(|c| model.predict(c));
+        // The network's output for the texture with its light kept, and (for
+        // a model that delights) for the delit texture with that texture.
+        let network = model.predict(lit);
+        let delit = model.delight.then(|| {
+            let texture = delight(lit).0;
+            let out = model.predict(Coarse { texture: &texture, ..lit });
+            (texture, out)
+        });
         let (views, masks) = ([&front, &back], [&front_mask, &back_mask]);
         let mut psnr = Vec::new();
         let mut row_pictures = vec![thumb(&views[0].image)];
@@ -104,8 +109,11 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
             let texture = match m.completion {
                 Completion::Nothing => coarse.clone(),
                 Completion::Ns => diffuse(coarse, &fit.observed, &panels),
-                Completion::Network { band, delit: false } => apply(coarse, &network[0], &fit.observed, &panels, band),
-                Completion::Network { band, delit: true } => apply(&delit, &network[1], &fit.observed, &panels, band),
+                Completion::Network { band, delit: false } => apply(coarse, &network, &fit.observed, &panels, band),
+                Completion::Network { band, delit: true } => {
+                    let (texture, out) = delit.as_ref().expect("only a model that delights is compared delit");
+                    apply(texture, out, &fit.observed, &panels, band)
+                }
             };
             let opts = RenderOptions { material: Material::Texture(&texture), shading: Shading::Emission, supersample: 2 };
             let renders: Vec<_> = (0..2).map(|i| compose(&render(&fit.mesh, &fit.cameras[i], &opts), [255; 3])).collect();

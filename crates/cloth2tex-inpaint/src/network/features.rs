@@ -9,7 +9,7 @@
 use burn::prelude::*;
 use image::{GrayImage, Rgba, RgbaImage};
 
-use super::generator::BASE_INPUTS;
+use super::generator::{GeneratorConfig, BASE_INPUTS};
 use crate::diffusion::diffuse;
 use crate::Coarse;
 
@@ -38,15 +38,16 @@ pub struct NetworkInput {
 }
 
 impl NetworkInput {
-    /// Builds the input of Phase I's result `coarse`, with its normals if `normals`.
-    pub fn new(coarse: Coarse, multiple: usize, normals: bool) -> Self {
+    /// Builds the input of Phase I's result `coarse` for a generator of
+    /// shape `config` (padded to its stride, with the normals if it reads them).
+    pub fn new(coarse: Coarse, config: &GeneratorConfig) -> Self {
         let Coarse { texture, observed, panels, normals: normal_map } = coarse;
+        let (multiple, normals, channels) = (1 << config.downsamplings, config.normals, config.inputs());
         assert!(!normals || normal_map.dimensions() == texture.dimensions(), "the generator reads normals: they must have the texture's size");
         let prefilled = diffuse(texture, observed, panels);
         let outline = edges(panels);
         let (w, h) = (texture.width() as usize, texture.height() as usize);
         let (pw, ph) = (w.div_ceil(multiple) * multiple, h.div_ceil(multiple) * multiple);
-        let channels = BASE_INPUTS + if normals { 3 } else { 0 };
         let mut values = vec![-1f32; channels * pw * ph];
         let plane = pw * ph;
         for y in 0..h {

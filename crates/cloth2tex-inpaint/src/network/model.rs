@@ -167,7 +167,7 @@ impl Pix2PixHd {
 
     /// The network's input for `coarse`.
     pub fn input(&self, coarse: Coarse) -> NetworkInput {
-        NetworkInput::new(coarse, self.multiple(), self.config.normals)
+        NetworkInput::new(coarse, &self.config)
     }
 
     /// The raw network output for an input already built (by [`Pix2PixHd::input`]).
