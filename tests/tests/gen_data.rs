@@ -96,14 +96,19 @@ fn gen_data_makes_a_complete_resumable_deterministic_set() {
     assert_eq!((meta["look"].as_str(), meta["studio"].is_null()), (Some("flat"), true), "{meta}");
     // The set evaluates, and its report is a page too.
     let eval = dir.join("eval");
-    let args = ["eval", "--data", out_a.to_str().unwrap(), "--out", eval.to_str().unwrap(), "--inpaint", "none,ns,pix2pixhd", "--methods", "phase1", "--delight"];
+    let args = ["eval", "--data", out_a.to_str().unwrap(), "--out", eval.to_str().unwrap(), "--inpaint", "none,ns,pix2pixhd", "--methods", "phase1", "--delight", "--bounds"];
     let out = common::run(&args);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     // Each method as given and on the delit texture, but the shipped model delights itself.
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(eval.join("report.json")).unwrap()).unwrap();
     let mut methods: Vec<&str> = report["rows"].as_array().unwrap().iter().filter(|r| r["category"] == "all").map(|r| r["inpainting"].as_str().unwrap()).collect();
     methods.sort();
-    assert_eq!(methods, ["none", "none+delight", "ns", "ns+delight", "pix2pixhd"]);
+    assert_eq!(methods, ["none", "none+delight", "ns", "ns+delight", "pix2pixhd", "truth-in-holes", "truth-in-holes+delight"]);
+    // `ns` changes only the holes, so the truth there can only score better.
+    let samples = report["samples"].as_array().unwrap();
+    let psnr = |m: &str| samples.iter().find(|r| r["inpainting"] == m).unwrap()["psnr"].as_f64().unwrap();
+    assert!(psnr("truth-in-holes") >= psnr("ns"), "{} < {}", psnr("truth-in-holes"), psnr("ns"));
+    assert!(psnr("truth-in-holes+delight") >= psnr("ns+delight"));
     assert!(eval.join("delight_tshirt.png").is_file(), "the delighting is pictured");
     let page = std::fs::read_to_string(eval.join("report.html")).unwrap();
     assert!(page.contains("<table>") && page.contains("grid_tshirt.png"), "{page}");

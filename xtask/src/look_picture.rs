@@ -27,7 +27,9 @@ pub struct LookPictureArgs {
 }
 
 /// Writes five front views side by side: flat; lights and soft shadows;
-/// with wrinkles; with camera jitter; and a 2x crop of the JPEG.
+/// with wrinkles; with camera jitter; and a 2x crop of the JPEG. Below
+/// them, the occluding poses, front and back: the sleeves across the
+/// body, and the hood (if the template has one) fallen back.
 pub fn run(args: LookPictureArgs) -> Result<()> {
     let texture = match &args.texture {
         Some(p) => image::open(p).with_context(|| format!("{}: not a readable image", p.display()))?.to_rgba8(),
@@ -52,12 +54,21 @@ pub fn run(args: LookPictureArgs) -> Result<()> {
     let crop = imageops::crop_imm(&photo, 192, 160, 128, 128).to_image();
     let zoom = imageops::resize(&crop, 512, 512, imageops::FilterType::Nearest);
     let panels = [front(None)?, front(Some(&lit_only))?, front(Some(&wrinkled))?, full, zoom];
+    let posed = |occluding: Option<[f32; 2]>, hood_down: bool| -> Result<[RgbaImage; 2]> {
+        let look = StudioLook { occluding, hood_down, ..wrinkled.clone() };
+        Ok(Scene::new_in_studio(&args.template, &[], Some(args.seed), 512, &look)?.render(&texture))
+    };
+    let [sleeves_front, sleeves_back] = posed(Some([0.9, 0.9]), false)?;
+    let [hood_front, hood_back] = posed(None, true)?;
+    let occluding = [sleeves_front, sleeves_back, hood_front, hood_back];
     let backdrop = Rgba([look.backdrop[0], look.backdrop[1], look.backdrop[2], 255]);
-    let mut sheet = RgbaImage::from_pixel(512 * panels.len() as u32, 512, backdrop);
-    for (i, p) in panels.iter().enumerate() {
-        imageops::overlay(&mut sheet, p, 512 * i as i64, 0);
+    let mut sheet = RgbaImage::from_pixel(512 * panels.len() as u32, 1024, backdrop);
+    for (row, images) in [&panels[..], &occluding[..]].iter().enumerate() {
+        for (i, p) in images.iter().enumerate() {
+            imageops::overlay(&mut sheet, p, 512 * i as i64, 512 * row as i64);
+        }
     }
-    let sheet = imageops::resize(&sheet, 256 * panels.len() as u32, 256, imageops::FilterType::Triangle);
+    let sheet = imageops::resize(&sheet, 256 * panels.len() as u32, 512, imageops::FilterType::Triangle);
     sheet.save(&args.out).with_context(|| format!("{}: cannot write", args.out.display()))?;
     println!("wrote {}", args.out.display());
     Ok(())

@@ -53,6 +53,11 @@ pub struct EvalArgs {
     /// (`delight_CATEGORY.png`: Phase I's texture | delit | truth).
     #[arg(long)]
     delight: bool,
+    /// Also score the best any hole filling can do: the recovered texture
+    /// with the truth in its holes (rows `truth-in-holes`, and
+    /// `truth-in-holes+delight` with `--delight`).
+    #[arg(long)]
+    bounds: bool,
     /// Also fit the real pairs of this catalog folder (laid out as
     /// `<category>/<id>/{front,back}.jpg` + masks + landmarks) and report their fit figures.
     #[arg(long)]
@@ -187,6 +192,18 @@ fn grid(tiles: &[RgbaImage]) -> RgbaImage {
 }
 
 /// A band: `whole` or a width of 0-256 texels.
+/// `texture` with the truth in its holes (panel texels not observed): the
+/// best any hole filling can do.
+fn truth_in_holes(texture: &RgbaImage, truth: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
+    let mut out = texture.clone();
+    for (((p, t), o), m) in out.pixels_mut().zip(truth.pixels()).zip(observed.pixels()).zip(panels.pixels()) {
+        if m[0] > 127 && o[0] <= 127 {
+            *p = Rgba([t[0], t[1], t[2], p[3]]);
+        }
+    }
+    out
+}
+
 fn parse_band(s: &str) -> Result<u32, String> {
     match s {
         "whole" => Ok(WHOLE),
@@ -236,15 +253,10 @@ pub fn run(args: EvalArgs) -> Result<()> {
             if let (Some((d, _)), "phase1") = (&delit, rec.as_str()) {
                 delight_grids.entry(category.clone()).or_insert_with(|| grid(&[tex.clone(), d.clone(), tiles[0].clone()]));
             }
-            let inputs = std::iter::once((&tex, "", 0.0)).chain(delit.as_ref().map(|(t, s)| (t, "+delight", *s)));
-            // A model that delights does it itself: it is not given delit textures.
-            let runs = inputs.flat_map(|i| methods.iter().map(move |m| (i, m))).filter(|((_, suffix, _), m)| suffix.is_empty() || !m.delights());
-            for ((tex, suffix, delight_seconds), m) in runs {
-                let start = Instant::now();
-                let done = inpaint(Coarse { texture: tex, ..coarse }, m);
-                let seconds = secs + delight_seconds + start.elapsed().as_secs_f64();
-                let name = format!("{}{suffix}", m.name());
-                let s = score(&done, &truth, &panels);
+            let inputs: Vec<(&RgbaImage, &str, f64)> = std::iter::once((&tex, "", 0.0)).chain(delit.as_ref().map(|(t, s)| (t, "+delight", *s))).collect();
+            // Scores one completed texture as row `name`.
+            let mut record = |name: String, done: &RgbaImage, seconds: f64| {
+                let s = score(done, &truth, &panels);
                 per_sample.push(SampleRow {
                     id: meta["id"].as_str().unwrap_or("?").into(),
                     category: category.clone(),
@@ -256,6 +268,18 @@ pub fn run(args: EvalArgs) -> Result<()> {
                 for cat in [category.clone(), "all".to_string()] {
                     acc.entry((rec.clone(), name.clone(), cat)).or_default().add(&s, seconds);
                 }
+            };
+            if args.bounds {
+                for &(tex, suffix, seconds) in &inputs {
+                    record(format!("truth-in-holes{suffix}"), &truth_in_holes(tex, &truth, &observed, &panels), secs + seconds);
+                }
+            }
+            // A model that delights does it itself: it is not given delit textures.
+            let runs = inputs.iter().flat_map(|i| methods.iter().map(move |m| (i, m))).filter(|((_, suffix, _), m)| suffix.is_empty() || !m.delights());
+            for (&(tex, suffix, delight_seconds), m) in runs {
+                let start = Instant::now();
+                let done = inpaint(Coarse { texture: tex, ..coarse }, m);
+                record(format!("{}{suffix}", m.name()), &done, secs + delight_seconds + start.elapsed().as_secs_f64());
                 if (suffix.is_empty() && matches!(m, Method::None)) || std::ptr::eq(m, methods.last().expect("a method")) {
                     tiles.push(done);
                 }

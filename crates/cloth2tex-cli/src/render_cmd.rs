@@ -28,10 +28,10 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=8192))]
     size: u32,
     /// Render in the studio look drawn from this seed (lights with soft
-    /// shadows, wrinkles, camera jitter, and for 30% of the seeds a pose
-    /// whose sleeves cross the body, which overrides those two
-    /// `--blendshape` weights; the images stay PNG, the look is added to
-    /// `cameras.json`).
+    /// shadows, wrinkles, camera jitter, for 30% of the seeds a pose
+    /// whose sleeves cross the body, and for 40% a hood fallen back, which
+    /// override those `--blendshape` weights; the images stay PNG, the
+    /// look is added to `cameras.json`).
     #[arg(long)]
     studio: Option<u64>,
     /// Output folder.

@@ -207,8 +207,10 @@ const POSE_WEIGHTS: [f32; 4] = [0.25, 0.5, 0.75, 1.0];
 /// within the image plane than in depth. The front and back silhouettes see
 /// the first, but a sleeve swung toward the camera only as foreshortening,
 /// which a shorter sleeve explains as well (and catalog garments lie flat).
+/// Folds are not tried: a hood fallen back also explains a short hood that
+/// stands, and was picked on the catalog's hoodies, whose hoods stand.
 fn pose_shapes(template: &Template) -> impl Iterator<Item = &Blendshape> {
-    template.blendshapes.iter().filter(|shape| {
+    template.blendshapes.iter().filter(|shape| !shape.fold).filter(|shape| {
         let (xy, z) = shape.offsets.iter().fold((0.0, 0.0), |(xy, z), o| (xy + o.truncate().length(), z + o.z.abs()));
         xy >= z
     })
@@ -230,4 +232,18 @@ fn stretch(mut t: Template, aspect: f32) -> Template {
     t.mesh.positions.iter_mut().for_each(|p| p.y *= aspect);
     t.graph.node_positions.iter_mut().for_each(|p| p.y *= aspect);
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cloth2tex_mesh::BuildOptions;
+
+    #[test]
+    fn the_pose_search_tries_in_plane_shapes_but_no_fold() {
+        let hoodie = Template::builtin("hoodie", &BuildOptions { vertices: 1500, ..Default::default() }).unwrap();
+        let tried: Vec<&str> = pose_shapes(&hoodie).map(|b| b.name.as_str()).collect();
+        assert!(hoodie.blendshapes.iter().any(|b| b.fold), "the hoodie has a fold to leave out");
+        assert_eq!(tried, ["sleeve_raise", "sleeve_lower"], "sleeve_forward moves in depth; hood_down is a fold");
+    }
 }

@@ -100,6 +100,9 @@ pub enum Rig {
         armpit: Vec2,
         /// Right cuff, inner corner.
         cuff_inner: Vec2,
+        /// Height of the line the hood folds back along, for a garment
+        /// with a hood.
+        hood_fold: Option<f32>,
     },
     /// Legs hinge at the hips, below the crotch.
     Legs {
@@ -176,6 +179,10 @@ pub fn build(spec: &TemplateSpec, shape: &Shape) -> Result<GarmentOutline, Error
         Kind::Skirt => skirt(&p),
     }
 }
+
+/// Share of the hood's height, from the neck line up, that stays standing
+/// when the hood falls back.
+const HOOD_FOLD_SHARE: f32 = 0.3;
 
 type Params<'a> = dyn Fn(&str) -> Result<f32, Error> + 'a;
 
@@ -254,7 +261,9 @@ fn top(spec: &TemplateSpec, p: &Params) -> Result<GarmentOutline, Error> {
     };
     let rig = if sleeve_length > 0.0 {
         let front = panel(Panel::Front)?;
-        Rig::Sleeves { shoulder: s, armpit: a, cuff_inner: front.landmarks["rpi"] }
+        // A hood falls back along a line a third of the way up from the neck.
+        let hood_fold = if hood { Some(HOOD_FOLD_SHARE * p("hood_height")?) } else { None };
+        Rig::Sleeves { shoulder: s, armpit: a, cuff_inner: front.landmarks["rpi"], hood_fold }
     } else {
         Rig::Hem { top_y: m.y, bottom_y: h.y }
     };

@@ -184,6 +184,37 @@ fn graph_k_is_configurable() {
 }
 
 #[test]
+fn a_fallen_hood_hangs_behind_the_back_and_only_the_hood_moves() {
+    use cloth2tex_mesh::blendshapes::HOOD_DOWN;
+    for t in all() {
+        let has = t.blendshapes.iter().any(|b| b.name == HOOD_DOWN);
+        assert_eq!(has, t.name == "hoodie", "{}: only a hooded garment can drop its hood", t.name);
+    }
+    let t = all().iter().find(|t| t.name == "hoodie").unwrap();
+    let shape = t.blendshapes.iter().find(|b| b.name == HOOD_DOWN).unwrap();
+    assert!(shape.fold && t.blendshapes.iter().filter(|b| b.fold).count() == 1, "the fallen hood is the only fold");
+    let rest = &t.mesh.positions;
+    let neck_y = rest[t.landmarks.back["mn"] as usize].y;
+    let posed = t.posed(&[(HOOD_DOWN.to_string(), 1.0)]).unwrap().positions;
+    for (p, o) in rest.iter().zip(&shape.offsets) {
+        assert!(o.length() < 1e-6 || p.y > neck_y + 0.04, "{p}: only the hood above the neck moves");
+    }
+    let top = |ps: &[glam::Vec3]| ps.iter().map(|p| p.y).fold(f32::MIN, f32::max);
+    assert!(top(rest) - top(&posed) > 0.1, "the hood no longer stands: top {} -> {}", top(rest), top(&posed));
+    // What was the top of the hood now hangs below the neck, behind the back
+    // surface that was there before.
+    let crown: Vec<usize> = (0..rest.len()).filter(|&i| rest[i].y > top(rest) - 0.03).collect();
+    assert!(!crown.is_empty());
+    for &i in &crown {
+        let q = posed[i];
+        assert!(q.y < neck_y, "{q}: the crown falls below the neck");
+        let behind = rest.iter().zip(&shape.offsets).filter(|(p, o)| o.length() < 1e-6 && (p.x - q.x).abs() < 0.03 && (p.y - q.y).abs() < 0.03);
+        let back = behind.map(|(p, _)| p.z).fold(f32::MAX, f32::min);
+        assert!(q.z < back, "{q}: the fallen hood lies behind the back (z {back} there)");
+    }
+}
+
+#[test]
 fn blendshapes_move_the_garment() {
     for t in all() {
         let spec = library::spec(&t.name).unwrap();

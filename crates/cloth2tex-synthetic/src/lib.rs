@@ -91,7 +91,8 @@ pub struct Scene {
 
 impl Scene {
     /// Template `name` posed by blendshape `weights`; with `seed`, the
-    /// missing weights are drawn in [0.1, 1.0] and the shape parameters
+    /// missing weights are drawn in [0.1, 1.0] (folds, such as a hood
+    /// fallen back, stay at 0) and the shape parameters
     /// within their ranges. Images are `size` x `size`.
     pub fn new(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32) -> Result<Self, SyntheticError> {
         let spec = library::spec(name)?;
@@ -105,7 +106,7 @@ impl Scene {
         let mut chosen: BTreeMap<String, f32> = weights.iter().cloned().collect();
         if let Some(s) = seed {
             let mut rng = SplitMix64(s ^ 0x5EED);
-            for b in &template.blendshapes {
+            for b in template.blendshapes.iter().filter(|b| !b.fold) {
                 chosen.entry(b.name.clone()).or_insert(0.1 + 0.9 * rng.next_f32());
             }
         }
@@ -147,7 +148,7 @@ impl Scene {
     }
 
     /// [`Scene::new`] in `look`'s studio: its occluding pose, if it has one
-    /// and the template has sleeves, replaces those two blendshape weights
+    /// and the template has sleeves or a hood, replaces those weights
     /// (the variant stays the seed's); then [`Scene::in_studio`].
     pub fn new_in_studio(name: &str, weights: &[(String, f32)], seed: Option<u64>, size: u32, look: &StudioLook) -> Result<Self, SyntheticError> {
         let scene = Scene::new(name, weights, seed, size)?;

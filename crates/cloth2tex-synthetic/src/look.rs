@@ -6,12 +6,15 @@
 //! - wrinkles: a displacement along the normals by a few plane waves;
 //! - occluding poses in a share of the samples: sleeves lowered and swung
 //!   forward, so that they cross the body in the front photo and the body
-//!   hides them in the back photo ([`StudioLook::occluding_pose`]);
+//!   hides them in the back photo; and, for a garment with a hood, the
+//!   hood fallen back over the shoulders, hiding the top of the back
+//!   ([`StudioLook::occluding_pose`]);
 //! - camera jitter: each view's scale and framing moved a little;
 //! - JPEG compression at a catalog-like quality, on a light backdrop.
 
 use std::io::Cursor;
 
+use cloth2tex_mesh::blendshapes::HOOD_DOWN;
 use cloth2tex_mesh::spec::SplitMix64;
 use cloth2tex_mesh::Mesh;
 use cloth2tex_raster::{Light, OrthoCamera, StudioLights};
@@ -66,10 +69,16 @@ pub struct StudioLook {
     /// Weights of `sleeve_lower` and `sleeve_forward` for an occluding
     /// pose, drawn for [`OCCLUDING_SHARE`] of the samples.
     pub occluding: Option<[f32; 2]>,
+    /// Whether a hood, if the garment has one, has fallen back over the
+    /// shoulders (drawn for [`HOOD_DOWN_SHARE`] of the samples).
+    pub hood_down: bool,
 }
 
 /// Share of the samples drawn with an occluding pose.
 pub const OCCLUDING_SHARE: f32 = 0.3;
+
+/// Share of the samples whose hood has fallen back.
+pub const HOOD_DOWN_SHARE: f32 = 0.4;
 
 /// The blendshapes an occluding pose sets.
 const OCCLUDING_SHAPES: [&str; 2] = ["sleeve_lower", "sleeve_forward"];
@@ -106,18 +115,25 @@ impl StudioLook {
         let tint = [range(-4.0, 4.0), range(-4.0, 4.0), range(-4.0, 4.0)];
         let backdrop = tint.map(|t| (grey + t).round().clamp(0.0, 255.0) as u8);
         let occluding = (range(0.0, 1.0) < OCCLUDING_SHARE).then(|| [range(0.8, 1.0), range(0.8, 1.0)]);
-        StudioLook { lights, wrinkles, jitter, jpeg_quality: quality, backdrop, occluding }
+        // Drawn last, so that the draws before it are those of looks drawn before it existed.
+        let hood_down = range(0.0, 1.0) < HOOD_DOWN_SHARE;
+        StudioLook { lights, wrinkles, jitter, jpeg_quality: quality, backdrop, occluding, hood_down }
     }
 
     /// The blendshape weights of the occluding pose, for a template with
-    /// these blendshapes (none when the look has no occluding pose or the
-    /// template no sleeves to pose).
+    /// these blendshapes: the sleeves across the body, the hood fallen back
+    /// (with weight 1), either, both or none, as drawn and as the template
+    /// has sleeves and a hood.
     pub fn occluding_pose(&self, blendshapes: &[cloth2tex_mesh::Blendshape]) -> Vec<(String, f32)> {
         let has = |n: &str| blendshapes.iter().any(|b| b.name == n);
-        match self.occluding {
+        let mut pose = match self.occluding {
             Some(w) if OCCLUDING_SHAPES.iter().all(|n| has(n)) => OCCLUDING_SHAPES.iter().zip(w).map(|(n, w)| (n.to_string(), w)).collect(),
             _ => Vec::new(),
+        };
+        if self.hood_down && has(HOOD_DOWN) {
+            pose.push((HOOD_DOWN.to_string(), 1.0));
         }
+        pose
     }
 }
 
@@ -188,6 +204,19 @@ mod tests {
         assert_eq!(pose.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(), OCCLUDING_SHAPES);
         assert!(pose.iter().all(|(_, w)| (0.8..=1.0).contains(w)));
         assert!(look.occluding_pose(&skirt.blendshapes).is_empty(), "a skirt has no sleeves to pose");
+    }
+
+    #[test]
+    fn hoods_fall_back_in_their_share_of_the_looks_and_only_on_a_hood() {
+        let share = (0..400).filter(|&s| StudioLook::draw(s).hood_down).count() as f32 / 400.0;
+        assert!((share - HOOD_DOWN_SHARE).abs() < 0.06, "{share}");
+        let seed = (0..).find(|&s| StudioLook::draw(s).hood_down && StudioLook::draw(s).occluding.is_none()).unwrap();
+        let look = StudioLook::draw(seed);
+        let opts = cloth2tex_mesh::BuildOptions { vertices: 1500, ..Default::default() };
+        let hoodie = cloth2tex_mesh::Template::builtin("hoodie", &opts).unwrap();
+        let tshirt = cloth2tex_mesh::Template::builtin("tshirt", &opts).unwrap();
+        assert_eq!(look.occluding_pose(&hoodie.blendshapes), [(HOOD_DOWN.to_string(), 1.0)]);
+        assert!(look.occluding_pose(&tshirt.blendshapes).is_empty(), "a T-shirt has no hood");
     }
 
     #[test]

@@ -58,3 +58,15 @@ fn a_studio_scene_takes_its_looks_occluding_pose_over_the_given_weights() {
     let skirt = Scene::new_in_studio("skirt", &[], Some(3), 64, &look).unwrap();
     assert_eq!(skirt.pose.blendshapes, Scene::new("skirt", &[], Some(3), 64).unwrap().pose.blendshapes);
 }
+
+#[test]
+fn a_hood_falls_back_only_when_the_look_says_so() {
+    use cloth2tex_mesh::blendshapes::HOOD_DOWN;
+    let random = Scene::new("hoodie", &[], Some(3), 64).unwrap();
+    assert!(!random.pose.blendshapes.contains_key(HOOD_DOWN), "random poses leave a fold at 0");
+    let seed = (0..200).find(|&s| StudioLook::draw(s).hood_down).expect("a seed whose hood falls");
+    let fallen = Scene::new_in_studio("hoodie", &[], Some(3), 64, &StudioLook::draw(seed)).unwrap();
+    assert_eq!(fallen.pose.blendshapes[HOOD_DOWN], 1.0);
+    let (lo, hi) = (random.mesh.bounds(), fallen.mesh.bounds());
+    assert!(hi.1.y < lo.1.y - 0.05, "the fallen hood no longer stands: top {} -> {}", lo.1.y, hi.1.y);
+}
