@@ -12,7 +12,7 @@ use clap::Args;
 use cloth2tex_eval::{score, tps_texture, Scores, TpsView};
 use cloth2tex_fit::texture::normal_map;
 use cloth2tex_fit::View;
-use cloth2tex_inpaint::blend::WHOLE;
+use cloth2tex_inpaint::blend::{residual_mask, WHOLE};
 use cloth2tex_inpaint::dataset::load_normals;
 use cloth2tex_inpaint::delight::delight;
 use cloth2tex_inpaint::{inpaint, Coarse, Method};
@@ -191,19 +191,19 @@ fn grid(tiles: &[RgbaImage]) -> RgbaImage {
     out
 }
 
-/// A band: `whole` or a width of 0-256 texels.
-/// `texture` with the truth in its holes (panel texels not observed): the
-/// best any hole filling can do.
+/// `texture` with the truth in its holes (the residual mask without a
+/// band): the best any hole filling can do.
 fn truth_in_holes(texture: &RgbaImage, truth: &RgbaImage, observed: &GrayImage, panels: &GrayImage) -> RgbaImage {
     let mut out = texture.clone();
-    for (((p, t), o), m) in out.pixels_mut().zip(truth.pixels()).zip(observed.pixels()).zip(panels.pixels()) {
-        if m[0] > 127 && o[0] <= 127 {
+    for ((p, t), m) in out.pixels_mut().zip(truth.pixels()).zip(residual_mask(observed, panels, 0).pixels()) {
+        if m[0] > 127 {
             *p = Rgba([t[0], t[1], t[2], p[3]]);
         }
     }
     out
 }
 
+/// A band: `whole` or a width of 0-256 texels.
 fn parse_band(s: &str) -> Result<u32, String> {
     match s {
         "whole" => Ok(WHOLE),
