@@ -79,6 +79,10 @@ pub struct FitArgs {
     /// distortion).
     #[arg(long, default_value = "regional", value_parser = crate::optimizer_arg::parser())]
     optimizer: Optimizer,
+    /// Fit each photo as it is, even where its garment leans: by default a
+    /// garment leaning 2-15 degrees is turned upright first.
+    #[arg(long)]
+    keep_tilt: bool,
     /// Phase II: inpainting.
     #[command(flatten)]
     inpaint: InpaintArgs,
@@ -105,7 +109,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         TextureArg::Bake => TextureMethod::Bake,
         TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
     };
-    let fit = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, ..Default::default() };
+    let fit = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
     fit.check()?;
     let options = Options { fit, inpaint: args.inpaint.inpaint()? };
     let start = Instant::now();

@@ -51,6 +51,9 @@ pub struct FitConfig {
     pub texture: TextureMethod,
     /// The optimiser of silhouette matching.
     pub optimizer: Optimizer,
+    /// Whether photos whose garment leans are turned upright first
+    /// (see [`crate::View::levelled`]).
+    pub level: bool,
 }
 
 /// The optimiser of silhouette matching; they trade silhouette fit on
@@ -151,6 +154,7 @@ impl Default for FitConfig {
             weights: Weights::default(),
             texture: TextureMethod::Bake,
             optimizer: Optimizer::Regional,
+            level: true,
         }
     }
 }

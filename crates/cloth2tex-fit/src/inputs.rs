@@ -28,6 +28,9 @@ pub struct View {
     pub auto_masks: Vec<cloth2tex_segment::Candidate>,
     /// How the automatic mask in use was found (none for files and alpha).
     pub mask_how: Option<String>,
+    /// How the photo was turned upright before fitting (see
+    /// [`View::levelled`]); none for a photo as it was read.
+    pub levelling: Option<crate::Levelling>,
 }
 
 /// Where a view's garment mask came from.
@@ -187,7 +190,7 @@ impl View {
         } else {
             photo.to_rgb8()
         };
-        Ok(View { image: rgb, mask: mask_img, landmarks: BTreeMap::new(), source: source.to_path_buf(), mask_source, auto_masks, mask_how })
+        Ok(View { image: rgb, mask: mask_img, landmarks: BTreeMap::new(), source: source.to_path_buf(), mask_source, auto_masks, mask_how, levelling: None })
     }
 }
 

@@ -1,10 +1,11 @@
 //! Phase I of cloth2tex: fits a garment template to a front/back photo pair
 //! and recovers the UV texture from both views. [`Fitter::fit`] runs the
 //! method's four stages in turn: the inputs (each [`View`]'s photo, mask and
-//! landmarks, the automatic masks the template explains best), automatic
-//! scaling (a camera per view, one stretch and pose of the template),
-//! silhouette matching of the deformation graph, and texture recovery; then
-//! it renders the result and measures it ([`Report`]).
+//! landmarks, the automatic masks the template explains best, turned
+//! upright where the garment leans), automatic scaling (a camera per view, one
+//! stretch and pose of the template), silhouette matching of the
+//! deformation graph, and texture recovery; then it renders the result and
+//! measures it ([`Report`]).
 
 mod adam;
 mod bake;
@@ -17,6 +18,7 @@ mod frame;
 #[cfg(test)]
 mod gradient_tests;
 mod inputs;
+mod level;
 mod mask_choice;
 mod optimize;
 mod regions;
@@ -58,6 +60,7 @@ pub use config::{FitConfig, Optimizer, TextureMethod, Weights, STEPS, TEXTURE_SI
 pub use error::FitError;
 pub use figures::{alpha_iou, mean_distance, photometric_error};
 pub use inputs::{jpeg_is_whole, open_image, read_labelme, MaskSource, View, MAX_PIXELS, MIN_MASK_PIXELS, MIN_SIDE};
+pub use level::{ground_colour, tilt, Levelling, Tilt, MAX_TILT, MIN_GAIN, MIN_SYMMETRY, MIN_TILT};
 pub use mask_choice::{MAX_OUTLINE_SHARE, SWITCH_MARGIN};
 pub use report::{Event, Fit, Report, StageReport};
 pub use review::Review;
@@ -83,17 +86,25 @@ impl Fitter {
     /// views, after automatic scaling alone (no silhouette matching): what
     /// [`Report::review`] of a whole fit would say.
     pub fn review(&self, template: &Template, front: &View, back: &View) -> Review {
-        let chosen = self.best_masks(template, front, back);
+        let chosen = self.inputs(template, front, back);
         let views = [&*chosen[0], &*chosen[1]];
         let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
         review::review_views(views, [scaled.cameras[0].1, scaled.cameras[1].1])
     }
 
-    /// The `front` and `back` views with the automatic masks `template`
-    /// explains best (see [`View::with_best_mask`]).
-    pub fn best_masks<'a>(&self, template: &Template, front: &'a View, back: &'a View) -> [Cow<'a, View>; 2] {
-        let [f, b] = Panel::BOTH;
-        [front.with_best_mask(&template.mesh, f, self.config.work_size), back.with_best_mask(&template.mesh, b, self.config.work_size)]
+    /// The `front` and `back` views as the fit uses them: with the
+    /// automatic masks `template` explains best (see
+    /// [`View::with_best_mask`]), then turned upright where they lean (see
+    /// [`View::levelled`]; unless `config.level` is off). The lean is
+    /// measured on the chosen mask: a mask that took a shadow in is
+    /// lopsided. Views prepared so come back borrowed.
+    pub fn inputs<'a>(&self, template: &Template, front: &'a View, back: &'a View) -> [Cow<'a, View>; 2] {
+        let prepare = |view: &'a View, panel: Panel| match view.with_best_mask(&template.mesh, panel, self.config.work_size) {
+            chosen if !self.config.level => chosen,
+            Cow::Borrowed(v) => v.levelled(),
+            Cow::Owned(v) => Cow::Owned(v.levelled().into_owned()),
+        };
+        [prepare(front, Panel::Front), prepare(back, Panel::Back)]
     }
 
     /// Fits `template` to the `front` and `back` views.
@@ -102,10 +113,11 @@ impl Fitter {
         cfg.check()?;
         let mut log = Log { events, warnings: Vec::new(), stages: Vec::new() };
 
-        // 0. The inputs, with the automatic masks the template explains best.
-        let chosen = self.best_masks(template, front, back);
+        // 0. The inputs, with the automatic masks the template explains best, upright.
+        let chosen = self.inputs(template, front, back);
         let views = [&*chosen[0], &*chosen[1]];
         warn_of_sizes(views, &mut log);
+        warn_of_levelling(views, &mut log);
 
         // 1. Automatic scaling.
         let scaling = automatic_scaling(template, views, cfg.work_size, &mut log);
@@ -152,6 +164,7 @@ impl Fitter {
             losses,
             config: cfg.clone(),
             warnings,
+            tilt_degrees: views.map(|v| v.levelling.map_or(0.0, |l| -l.degrees)),
             review: scaling.review,
         };
         Ok(Fit { mesh, texture, observed, cameras, renders, landmarks, report })
@@ -195,6 +208,21 @@ fn warn_of_sizes([front, back]: [&View; 2], log: &mut Log) {
             back.image.width(),
             back.image.height()
         ));
+    }
+}
+
+/// Stage 0, the inputs: a photo turned upright is said, since every
+/// output shows it so.
+fn warn_of_levelling(views: [&View; 2], log: &mut Log) {
+    for view in views {
+        if let Some(turn) = view.levelling {
+            let way = if turn.degrees < 0.0 { "clockwise" } else { "anticlockwise" };
+            log.warn(format!(
+                "{}: the garment leans {:.1} degrees {way}: the photo was turned upright before fitting, and the outputs show it so",
+                view.source.display(),
+                turn.degrees.abs()
+            ));
+        }
     }
 }
 

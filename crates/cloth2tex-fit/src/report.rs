@@ -67,6 +67,9 @@ pub struct Report {
     pub config: FitConfig,
     /// Warnings raised.
     pub warnings: Vec<String>,
+    /// How far each photo's garment leaned, clockwise (degrees), where it
+    /// was turned upright before fitting; 0 where it was fitted as it was.
+    pub tilt_degrees: [f32; 2],
     /// Checks that do not trust the mask: whether this fit needs a human look, and why.
     #[serde(flatten)]
     pub review: Review,

@@ -205,3 +205,46 @@ fn fitting_twice_gives_the_same_floats() {
     assert!(a.mesh.positions == b.mesh.positions, "fitted vertex positions differ between two runs");
     assert!(a.texture == b.texture, "recovered textures differ between two runs");
 }
+
+#[test]
+fn a_leaning_photo_is_turned_upright_with_its_landmarks_and_then_fits_as_an_upright_one() {
+    use cloth2tex_fit::{FitConfig, Fitter, Levelling, TextureSize};
+    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
+    let upright = rendered_views(&t.mesh, "lean");
+    // Each photo turned 8 degrees, the front clockwise and the back anticlockwise,
+    // with a landmark on the outline at the front's left shoulder.
+    let leaning: Vec<View> = upright
+        .iter()
+        .zip([8.0, -8.0])
+        .map(|(v, degrees)| {
+            let turn = Levelling::new(degrees, v.image.dimensions());
+            let mut lean = v.clone();
+            lean.image = turn.image(&v.image, [255; 3]);
+            lean.mask = turn.mask(&v.mask);
+            let shoulder = t.mesh.positions[t.landmarks.view(Panel::Front)["lso"] as usize];
+            let (lo, hi) = t.mesh.bounds();
+            let camera = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.06);
+            lean.landmarks.insert("lso".into(), turn.point(camera.project(shoulder).truncate()));
+            lean
+        })
+        .collect();
+    let level = leaning[0].levelled();
+    let turn = level.levelling.expect("a lean of 8 degrees is levelled");
+    assert!((turn.degrees + 8.0).abs() <= 0.6, "{turn:?}");
+    assert!(level.levelled().levelling == Some(turn) && matches!(level.levelled(), std::borrow::Cow::Borrowed(_)));
+    // The landmark still sits on the outline: garment and ground within 3 pixels.
+    let p = level.landmarks["lso"];
+    let near: Vec<u8> = (-3..=3).flat_map(|dy| (-3..=3).map(move |dx| (dx, dy))).map(|(dx, dy)| level.mask.get_pixel((p.x as i32 + dx) as u32, (p.y as i32 + dy) as u32)[0]).collect();
+    assert!(near.contains(&0) && near.contains(&255), "landmark {p} off the outline");
+    assert!(matches!(upright[0].levelled(), std::borrow::Cow::Borrowed(_)), "an upright render is left alone");
+
+    let config = FitConfig { steps: 1, texture_size: TextureSize::Fixed(64), ..FitConfig::default() };
+    let fit = |level: bool| Fitter::new(FitConfig { level, ..config.clone() }).fit(&t, &leaning[0], &leaning[1], &mut |_| {}).unwrap().report;
+    let (levelled, kept) = (fit(true), fit(false));
+    assert!(levelled.tilt_degrees[0] > 7.4 && levelled.tilt_degrees[1] < -7.4, "{:?}", levelled.tilt_degrees);
+    assert_eq!(kept.tilt_degrees, [0.0, 0.0]);
+    assert!(levelled.warnings.iter().filter(|w| w.contains("turned upright")).count() == 2, "{:?}", levelled.warnings);
+    for i in 0..2 {
+        assert!(levelled.scaling_iou[i] > 0.96 && levelled.scaling_iou[i] > kept.scaling_iou[i] + 0.03, "scaled IoU {:?} levelled against {:?}", levelled.scaling_iou, kept.scaling_iou);
+    }
+}

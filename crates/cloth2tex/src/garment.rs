@@ -33,7 +33,8 @@ pub struct Garment {
     /// The fit: mesh, texture (completed by Phase II), cameras, renders,
     /// landmarks and report.
     pub fit: Fit,
-    /// The front and back views as fitted (their masks as chosen).
+    /// The front and back views as fitted (turned upright where they
+    /// leaned, their masks as chosen).
     pub views: [View; 2],
     /// Phase I's texture, before inpainting (holes transparent).
     pub coarse: RgbaImage,
@@ -64,7 +65,7 @@ impl Garment {
         let (front, back) = (front.view(&mut warn)?, back.view(&mut warn)?);
         let fitter = Fitter::new(options.fit.clone());
         // The automatic masks the template explains best, also in the outputs.
-        let [front, back] = fitter.best_masks(template, &front, &back).map(|v| v.into_owned());
+        let [front, back] = fitter.inputs(template, &front, &back).map(|v| v.into_owned());
         let mut fit = fitter.fit(template, &front, &back, events)?;
         fit.report.warnings.splice(0..0, read_warnings);
         Ok(Self::complete(&template.name, fit, [front, back], Some(&method)))

@@ -87,7 +87,7 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
     for (category, dir) in catalog_pairs(root)? {
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
-        let [(front, front_mask, ..), (back, back_mask, ..)] = [side(&dir, "front", false)?, side(&dir, "back", false)?];
+        let [(front, front_mask, ..), (back, back_mask, ..)] = [side(&dir, "front", false, 0.0)?, side(&dir, "back", false, 0.0)?];
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let coarse = &fit.texture;
         let panels = cloth2tex::panels(coarse);

@@ -136,6 +136,13 @@ pub struct CatalogArgs {
     /// Working resolution of silhouette matching (pixels).
     #[arg(long, default_value_t = cloth2tex_fit::FitConfig::default().work_size)]
     work_size: u32,
+    /// Turn each pair's photos, masks and landmarks by this many degrees
+    /// first (the front clockwise, the back anticlockwise): leaning photos.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    tilt: f32,
+    /// Fit leaning photos as they are (no levelling).
+    #[arg(long)]
+    keep_tilt: bool,
     /// Also write each fit's outputs under this folder.
     #[arg(long)]
     out: Option<std::path::PathBuf>,
@@ -292,14 +299,19 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
 fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
     let json = args.json;
     let opt = |e: Option<f32>, digits: usize| e.map_or("-".to_string(), |v| format!("{v:.digits$}"));
-    let config = cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, optimizer: args.optimizer, ..Default::default() };
-    let rows = fit::run(&args.catalog, &config, auto, args.out.as_deref(), |r| {
+    if !(-cloth2tex_fit::MAX_TILT..=cloth2tex_fit::MAX_TILT).contains(&args.tilt) {
+        anyhow::bail!("--tilt is {}: it must lie within {} degrees either way", args.tilt, cloth2tex_fit::MAX_TILT);
+    }
+    let config =
+        cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
+    let rows = fit::run(&args.catalog, &config, auto, args.tilt, args.out.as_deref(), |r| {
         if json {
             return;
         }
         let masks = r.mask_iou.map_or(String::new(), |m| format!("  mask IoU {:.3} {:.3}", m[0], m[1]));
+        let tilt = if r.tilt_degrees == [0.0; 2] { String::new() } else { format!("  levelled {:+.1} {:+.1} deg", r.tilt_degrees[0], r.tilt_degrees[1]) };
         println!(
-            "{:<28} IoU front {:.3} back {:.3}  landmarks {:>5} {:>5} px ({}% {}% of width){masks}  {:5.1} s",
+            "{:<28} IoU front {:.3} back {:.3}  landmarks {:>5} {:>5} px ({}% {}% of width){masks}{tilt}  {:5.1} s",
             r.pair,
             r.iou[0],
             r.iou[1],
@@ -348,6 +360,6 @@ fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
 /// Fits every pair of a catalog folder with its masks and landmarks (the
 /// default configuration) and returns the figures per pair as JSON.
 pub fn real_pairs(root: &std::path::Path) -> Result<serde_json::Value> {
-    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
+    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, 0.0, None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
     Ok(serde_json::to_value(rows)?)
 }
