@@ -153,6 +153,16 @@ impl Levelling {
         Levelling { degrees, from, to: (side(w, h), side(h, w)) }
     }
 
+    /// The same turn onto the photo's own canvas (its corners cut) where
+    /// the grown one would hold more than `max_pixels`.
+    pub fn within(self, max_pixels: u64) -> Self {
+        if u64::from(self.to.0) * u64::from(self.to.1) > max_pixels {
+            Levelling { to: self.from, ..self }
+        } else {
+            self
+        }
+    }
+
     fn centres(&self) -> (Vec2, Vec2) {
         (Vec2::new(self.from.0 as f32, self.from.1 as f32) * 0.5, Vec2::new(self.to.0 as f32, self.to.1 as f32) * 0.5)
     }
@@ -223,13 +233,15 @@ impl View {
     /// The view turned upright where its mask's symmetry axis leans (see
     /// [`Tilt::needs_levelling`]): the photo, the mask, the automatic
     /// masks and the landmarks turned alike, the ground's colour (see
-    /// [`ground_colour`]) where the grown canvas has no photo, and [`View::levelling`] saying how.
+    /// [`ground_colour`]) where the grown canvas has no photo (the canvas
+    /// is not grown past [`crate::MAX_PIXELS`]), and [`View::levelling`] saying how.
     /// An upright view comes back borrowed, as does one levelled before.
     pub fn levelled(&self) -> Cow<'_, View> {
         let Some(tilt) = self.levelling.is_none().then(|| tilt(&self.mask)).flatten().filter(Tilt::needs_levelling) else {
             return Cow::Borrowed(self);
         };
-        let turn = Levelling::new(-tilt.degrees, self.image.dimensions());
+        // Within the largest photo accepted, which bounds the fit's memory.
+        let turn = Levelling::new(-tilt.degrees, self.image.dimensions()).within(crate::MAX_PIXELS);
         let mut view = self.clone();
         view.image = turn.image(&self.image, ground_colour(&self.image, &self.mask));
         view.mask = turn.mask(&self.mask);
@@ -277,6 +289,11 @@ mod tests {
         // The mask keeps its area.
         let m = shirt();
         assert!((count(&turn.mask(&m)) as f32 / count(&m) as f32 - 1.0).abs() < 0.01);
+        // Past a pixel budget the canvas keeps the photo's size, the turn about the same centre.
+        let kept = turn.within(300 * 260);
+        assert_eq!((kept.from, kept.to), ((300, 260), (300, 260)));
+        assert!(kept.point(Vec2::new(150.0, 130.0)).distance(Vec2::new(150.0, 130.0)) < 1e-3);
+        assert_eq!(turn.within(u64::from(turn.to.0 * turn.to.1)), turn);
         let none = Levelling::new(0.0, (300, 260));
         assert_eq!(none.to, (300, 260));
         assert_eq!(none.mask(&m), m);
