@@ -230,23 +230,30 @@ pub fn ground_colour(image: &RgbImage, mask: &GrayImage) -> [u8; 3] {
 }
 
 impl View {
+    /// The view turned by `turn`: the photo, the mask, the automatic masks
+    /// and the landmarks alike, the ground's colour (see [`ground_colour`])
+    /// where the canvas has no photo.
+    pub fn turned(&self, turn: &Levelling) -> View {
+        let mut view = self.clone();
+        view.image = turn.image(&self.image, ground_colour(&self.image, &self.mask));
+        view.mask = turn.mask(&self.mask);
+        view.auto_masks.iter_mut().for_each(|c| c.mask = turn.mask(&c.mask));
+        view.landmarks.values_mut().for_each(|p| *p = turn.point(*p));
+        view
+    }
+
     /// The view turned upright where its mask's symmetry axis leans (see
-    /// [`Tilt::needs_levelling`]): the photo, the mask, the automatic
-    /// masks and the landmarks turned alike, the ground's colour (see
-    /// [`ground_colour`]) where the grown canvas has no photo (the canvas
-    /// is not grown past [`crate::MAX_PIXELS`]), and [`View::levelling`] saying how.
-    /// An upright view comes back borrowed, as does one levelled before.
+    /// [`Tilt::needs_levelling`] and [`View::turned`]), onto a canvas grown
+    /// to hold all of the photo but not past [`crate::MAX_PIXELS`], with
+    /// [`View::levelling`] saying how. An upright view comes back
+    /// borrowed, as does one levelled before.
     pub fn levelled(&self) -> Cow<'_, View> {
         let Some(tilt) = self.levelling.is_none().then(|| tilt(&self.mask)).flatten().filter(Tilt::needs_levelling) else {
             return Cow::Borrowed(self);
         };
         // Within the largest photo accepted, which bounds the fit's memory.
         let turn = Levelling::new(-tilt.degrees, self.image.dimensions()).within(crate::MAX_PIXELS);
-        let mut view = self.clone();
-        view.image = turn.image(&self.image, ground_colour(&self.image, &self.mask));
-        view.mask = turn.mask(&self.mask);
-        view.auto_masks.iter_mut().for_each(|c| c.mask = turn.mask(&c.mask));
-        view.landmarks.values_mut().for_each(|p| *p = turn.point(*p));
+        let mut view = self.turned(&turn);
         view.levelling = Some(turn);
         Cow::Owned(view)
     }

@@ -218,9 +218,7 @@ fn a_leaning_photo_is_turned_upright_with_its_landmarks_and_then_fits_as_an_upri
         .zip([8.0, -8.0])
         .map(|(v, degrees)| {
             let turn = Levelling::new(degrees, v.image.dimensions());
-            let mut lean = v.clone();
-            lean.image = turn.image(&v.image, [255; 3]);
-            lean.mask = turn.mask(&v.mask);
+            let mut lean = v.turned(&turn);
             let shoulder = t.mesh.positions[t.landmarks.view(Panel::Front)["lso"] as usize];
             let (lo, hi) = t.mesh.bounds();
             let camera = OrthoCamera::framing(Panel::Front, lo, hi, 256, 256, 0.06);

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use cloth2tex_eval::compose;
-use cloth2tex_fit::{alpha_iou, ground_colour, mean_distance, FitConfig, Fitter, Levelling, View};
+use cloth2tex_fit::{alpha_iou, mean_distance, FitConfig, Fitter, Levelling, View};
 use cloth2tex_metrics::{mask_iou, psnr_masked, ssim_masked};
 use cloth2tex_mesh::{library, BuildOptions, Template};
 use glam::Vec2;
@@ -70,18 +70,14 @@ pub fn catalog_pairs(root: &Path) -> Result<Vec<(String, PathBuf)>> {
 pub(crate) type Side = (View, GrayImage, BTreeMap<String, Vec2>, f64);
 
 /// `tilt`: degrees by which the photo, its mask and its landmarks are
-/// turned clockwise first (the ground's colour where the grown canvas has
-/// no photo).
+/// turned clockwise first (see [`View::turned`]).
 pub(crate) fn side(dir: &Path, side: &str, auto: bool, tilt: f32) -> Result<Side> {
     let (photo, mask, lm) =
         (dir.join(format!("{side}.jpg")), dir.join(format!("{side}_mask.png")), dir.join(format!("{side}_landmarks.json")));
     let mut quiet = |_m: String| {};
     let mut truth = View::load(&photo, Some(&mask), Some(&lm), &mut quiet)?;
     if tilt != 0.0 {
-        let turn = Levelling::new(tilt, truth.image.dimensions());
-        truth.image = turn.image(&truth.image, ground_colour(&truth.image, &truth.mask));
-        truth.mask = turn.mask(&truth.mask);
-        truth.landmarks.values_mut().for_each(|p| *p = turn.point(*p));
+        truth = truth.turned(&Levelling::new(tilt, truth.image.dimensions()));
     }
     let start = Instant::now();
     let view = match (auto, tilt != 0.0) {
