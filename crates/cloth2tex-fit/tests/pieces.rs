@@ -246,3 +246,32 @@ fn a_leaning_photo_is_turned_upright_with_its_landmarks_and_then_fits_as_an_upri
         assert!(levelled.scaling_iou[i] > 0.96 && levelled.scaling_iou[i] > kept.scaling_iou[i] + 0.03, "scaled IoU {:?} levelled against {:?}", levelled.scaling_iou, kept.scaling_iou);
     }
 }
+
+#[test]
+fn a_photo_pasted_askew_inside_a_frame_is_levelled_and_its_page_then_flagged() {
+    use cloth2tex_fit::{FitConfig, Fitter, Levelling};
+    use cloth2tex_metrics::mask_iou;
+    let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
+    // Each shop photo: the garment on a light-grey ground, pasted 6 degrees
+    // askew on a white page inside a red frame 12 pixels wide.
+    let askew: Vec<(View, GrayImage)> = rendered_views(&t.mesh, "askew")
+        .into_iter()
+        .map(|render| {
+            let photo = RgbImage::from_fn(256, 256, |x, y| if render.mask.get_pixel(x, y)[0] > 0 { *render.image.get_pixel(x, y) } else { Rgb([232; 3]) });
+            let turn = Levelling::new(6.0, (256, 256));
+            let (page, garment) = (turn.image(&photo, [255; 3]), turn.mask(&render.mask));
+            let (w, h) = (page.width() + 24, page.height() + 24);
+            let inside = |x: u32, y: u32| (12..w - 12).contains(&x) && (12..h - 12).contains(&y);
+            let framed = RgbImage::from_fn(w, h, |x, y| if inside(x, y) { *page.get_pixel(x - 12, y - 12) } else { Rgb([200, 30, 40]) });
+            let truth = GrayImage::from_fn(w, h, |x, y| if inside(x, y) { *garment.get_pixel(x - 12, y - 12) } else { Luma([0]) });
+            (View::from_image(framed.into(), std::path::Path::new("askew.png"), None, &mut |_| {}).unwrap(), truth)
+        })
+        .collect();
+    // The automatic mask is the grey ground: a page, not the garment.
+    assert!(askew.iter().all(|(v, truth)| mask_iou(&v.mask, truth) < 0.8));
+    let review = |level: bool| Fitter::new(FitConfig { level, ..FitConfig::default() }).review(&t, &askew[0].0, &askew[1].0);
+    // Leaning, the page fills too little of its box to look like one; upright, it does.
+    let (levelled, kept) = (review(true), review(false));
+    assert!(levelled.review && levelled.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{levelled:?}");
+    assert!(!kept.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{kept:?}");
+}
