@@ -13,7 +13,10 @@ use glam::Vec2;
 use image::{GrayImage, Luma, Rgb, RgbImage};
 use serde::Serialize;
 
-use crate::View;
+use cloth2tex_segment::Candidate;
+
+use crate::review::{MAX_BOX_FILL, PANEL_BOX_SHARE};
+use crate::{MaskSource, View};
 
 /// Largest tilt searched either way (degrees).
 pub const MAX_TILT: f32 = 15.0;
@@ -229,6 +232,34 @@ pub fn ground_colour(image: &RgbImage, mask: &GrayImage) -> [u8; 3] {
     })
 }
 
+/// Where `mask` is a page on `image` (nearly a rectangle, as the review
+/// tells a frame or panel from a garment: over 92% of a box over 25% of
+/// the photo), the automatic masks found
+/// inside it, clear of its edge, as masks of the whole photo; none where
+/// it is no page or nothing is found. Segmentation peels frames and panels
+/// only when they are square: a photo pasted askew inside a frame is
+/// square once upright, but the page around it is not.
+pub fn inside_page(image: &RgbImage, mask: &GrayImage) -> Option<Vec<Candidate>> {
+    let (w, h) = mask.dimensions();
+    let area = mask.pixels().filter(|p| p[0] > 127).count() as f32;
+    let (x0, y0, x1, y1) = crate::frame::mask_box(mask);
+    let box_area = (x1 - x0) * (y1 - y0);
+    if area == 0.0 || area <= MAX_BOX_FILL * box_area || box_area <= PANEL_BOX_SHARE * (w * h) as f32 {
+        return None;
+    }
+    // Clear of the page's edge and its JPEG ringing (a chroma block).
+    let inset = (w.min(h) / 50).max(8);
+    let (cx, cy) = (x0 as u32 + inset, y0 as u32 + inset);
+    let (cw, ch) = ((x1 as u32 - x0 as u32).saturating_sub(2 * inset), (y1 as u32 - y0 as u32).saturating_sub(2 * inset));
+    if cw < 16 || ch < 16 {
+        return None;
+    }
+    let crop = image::imageops::crop_imm(image, cx, cy, cw, ch).to_image();
+    let found = cloth2tex_segment::garment_candidates(&crop, &cloth2tex_segment::SegmentOptions::default()).ok()?;
+    let whole = |m: &GrayImage| GrayImage::from_fn(w, h, |x, y| if (cx..cx + cw).contains(&x) && (cy..cy + ch).contains(&y) { *m.get_pixel(x - cx, y - cy) } else { Luma([0]) });
+    Some(found.iter().map(|c| Candidate { mask: whole(&c.mask), method: cloth2tex_segment::Method { panels: c.method.panels + 1, ..c.method } }).collect())
+}
+
 impl View {
     /// The view turned by `turn`: the photo, the mask, the automatic masks
     /// and the landmarks alike, the ground's colour (see [`ground_colour`])
@@ -245,8 +276,11 @@ impl View {
     /// The view turned upright where its mask's symmetry axis leans (see
     /// [`Tilt::needs_levelling`] and [`View::turned`]), onto a canvas grown
     /// to hold all of the photo but not past [`crate::MAX_PIXELS`], with
-    /// [`View::levelling`] saying how. An upright view comes back
-    /// borrowed, as does one levelled before.
+    /// [`View::levelling`] saying how. Where an automatic mask, once
+    /// upright, is a page (a photo pasted askew inside a frame, its own
+    /// ground taken for the garment; see [`inside_page`]), the garment is
+    /// looked for inside that page. An upright view comes back borrowed,
+    /// as does one levelled before.
     pub fn levelled(&self) -> Cow<'_, View> {
         let Some(tilt) = self.levelling.is_none().then(|| tilt(&self.mask)).flatten().filter(Tilt::needs_levelling) else {
             return Cow::Borrowed(self);
@@ -255,6 +289,13 @@ impl View {
         let turn = Levelling::new(-tilt.degrees, self.image.dimensions()).within(crate::MAX_PIXELS);
         let mut view = self.turned(&turn);
         view.levelling = Some(turn);
+        if view.mask_source == MaskSource::Auto {
+            if let Some(found) = inside_page(&view.image, &view.mask) {
+                view.mask = found[0].mask.clone();
+                view.mask_how = Some(format!("{}, inside the page the photo was pasted on askew", found[0].method));
+                view.auto_masks = found;
+            }
+        }
         Cow::Owned(view)
     }
 }

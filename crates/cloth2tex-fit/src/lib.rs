@@ -60,7 +60,7 @@ pub use config::{FitConfig, Optimizer, TextureMethod, Weights, STEPS, TEXTURE_SI
 pub use error::FitError;
 pub use figures::{alpha_iou, mean_distance, photometric_error};
 pub use inputs::{jpeg_is_whole, open_image, read_labelme, MaskSource, View, MAX_PIXELS, MIN_MASK_PIXELS, MIN_SIDE};
-pub use level::{ground_colour, tilt, Levelling, Tilt, MAX_TILT, MIN_GAIN, MIN_SYMMETRY, MIN_TILT};
+pub use level::{ground_colour, inside_page, tilt, Levelling, Tilt, MAX_TILT, MIN_GAIN, MIN_SYMMETRY, MIN_TILT};
 pub use mask_choice::{MAX_OUTLINE_SHARE, SWITCH_MARGIN};
 pub use report::{Event, Fit, Report, StageReport};
 pub use review::Review;
@@ -99,10 +99,15 @@ impl Fitter {
     /// measured on the chosen mask: a mask that took a shadow in is
     /// lopsided. Views prepared so come back borrowed.
     pub fn inputs<'a>(&self, template: &Template, front: &'a View, back: &'a View) -> [Cow<'a, View>; 2] {
+        // A view levelled may have new automatic masks to choose from.
+        let best = |v: &View, panel| v.with_best_mask(&template.mesh, panel, self.config.work_size).into_owned();
         let prepare = |view: &'a View, panel: Panel| match view.with_best_mask(&template.mesh, panel, self.config.work_size) {
             chosen if !self.config.level => chosen,
-            Cow::Borrowed(v) => v.levelled(),
-            Cow::Owned(v) => Cow::Owned(v.levelled().into_owned()),
+            Cow::Borrowed(v) => match v.levelled() {
+                Cow::Borrowed(upright) => Cow::Borrowed(upright),
+                Cow::Owned(levelled) => Cow::Owned(best(&levelled, panel)),
+            },
+            Cow::Owned(v) => Cow::Owned(best(&v.levelled(), panel)),
         };
         [prepare(front, Panel::Front), prepare(back, Panel::Back)]
     }

@@ -248,7 +248,7 @@ fn a_leaning_photo_is_turned_upright_with_its_landmarks_and_then_fits_as_an_upri
 }
 
 #[test]
-fn a_photo_pasted_askew_inside_a_frame_is_levelled_and_its_page_then_flagged() {
+fn a_photo_pasted_askew_inside_a_frame_is_levelled_and_segmented_inside_its_page() {
     use cloth2tex_fit::{FitConfig, Fitter, Levelling};
     use cloth2tex_metrics::mask_iou;
     let t = Template::builtin("tshirt", &BuildOptions::default()).unwrap();
@@ -269,9 +269,17 @@ fn a_photo_pasted_askew_inside_a_frame_is_levelled_and_its_page_then_flagged() {
         .collect();
     // The automatic mask is the grey ground: a page, not the garment.
     assert!(askew.iter().all(|(v, truth)| mask_iou(&v.mask, truth) < 0.8));
-    let review = |level: bool| Fitter::new(FitConfig { level, ..FitConfig::default() }).review(&t, &askew[0].0, &askew[1].0);
-    // Leaning, the page fills too little of its box to look like one; upright, it does.
-    let (levelled, kept) = (review(true), review(false));
-    assert!(levelled.review && levelled.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{levelled:?}");
+    let fitter = |level: bool| Fitter::new(FitConfig { level, ..FitConfig::default() });
+    // Upright, the page is square and the garment is found inside it.
+    let [front, back] = fitter(true).inputs(&t, &askew[0].0, &askew[1].0);
+    for (view, (_, truth)) in [&front, &back].into_iter().zip(&askew) {
+        let turn = view.levelling.expect("the page leans 6 degrees");
+        let iou = mask_iou(&view.mask, &turn.mask(truth));
+        assert!(iou > 0.95, "upright mask IoU {iou} ({:?})", view.mask_how);
+        assert!(view.mask_how.as_deref().is_some_and(|h| h.contains("inside the page")), "{:?}", view.mask_how);
+    }
+    assert!(!fitter(true).review(&t, &askew[0].0, &askew[1].0).review);
+    // Kept leaning, the page fills too little of its box to be told from a garment.
+    let kept = fitter(false).review(&t, &askew[0].0, &askew[1].0);
     assert!(!kept.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{kept:?}");
 }
