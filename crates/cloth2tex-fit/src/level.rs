@@ -235,8 +235,8 @@ pub fn ground_colour(image: &RgbImage, mask: &GrayImage) -> [u8; 3] {
 /// Where `mask` is a page on `image` (nearly a rectangle, as the review
 /// tells a frame or panel from a garment: over 92% of a box over 25% of
 /// the photo), the automatic masks found
-/// inside it, clear of its edge, as masks of the whole photo; none where
-/// it is no page or nothing is found. Segmentation peels frames and panels
+/// inside it (see [`cloth2tex_segment::candidates_inside`]); none where it
+/// is no page or nothing is found. Segmentation peels frames and panels
 /// only when they are square: a photo pasted askew inside a frame is
 /// square once upright, but the page around it is not.
 pub fn inside_page(image: &RgbImage, mask: &GrayImage) -> Option<Vec<Candidate>> {
@@ -247,17 +247,8 @@ pub fn inside_page(image: &RgbImage, mask: &GrayImage) -> Option<Vec<Candidate>>
     if area == 0.0 || area <= MAX_BOX_FILL * box_area || box_area <= PANEL_BOX_SHARE * (w * h) as f32 {
         return None;
     }
-    // Clear of the page's edge and its JPEG ringing (a chroma block).
-    let inset = (w.min(h) / 50).max(8);
-    let (cx, cy) = (x0 as u32 + inset, y0 as u32 + inset);
-    let (cw, ch) = ((x1 as u32 - x0 as u32).saturating_sub(2 * inset), (y1 as u32 - y0 as u32).saturating_sub(2 * inset));
-    if cw < 16 || ch < 16 {
-        return None;
-    }
-    let crop = image::imageops::crop_imm(image, cx, cy, cw, ch).to_image();
-    let found = cloth2tex_segment::garment_candidates(&crop, &cloth2tex_segment::SegmentOptions::default()).ok()?;
-    let whole = |m: &GrayImage| GrayImage::from_fn(w, h, |x, y| if (cx..cx + cw).contains(&x) && (cy..cy + ch).contains(&y) { *m.get_pixel(x - cx, y - cy) } else { Luma([0]) });
-    Some(found.iter().map(|c| Candidate { mask: whole(&c.mask), method: cloth2tex_segment::Method { panels: c.method.panels + 1, ..c.method } }).collect())
+    let found = cloth2tex_segment::candidates_inside(image, &cloth2tex_segment::SegmentOptions::default(), (x0 as u32, y0 as u32, x1 as u32, y1 as u32));
+    (!found.is_empty()).then_some(found)
 }
 
 impl View {

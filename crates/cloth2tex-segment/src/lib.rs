@@ -124,15 +124,28 @@ pub fn garment_mask(image: &RgbImage, opts: &SegmentOptions) -> Result<GrayImage
 /// ground (up to [`MAX_DEPTH`] times). Whoever knows the garment's shape (a
 /// template) can choose among them.
 pub fn garment_candidates(image: &RgbImage, opts: &SegmentOptions) -> Result<Vec<Candidate>, SegmentError> {
-    let (w, h) = image.dimensions();
+    Ok(distinct(image.dimensions(), candidates_in(image, opts, 0)?))
+}
+
+/// The candidates inside the panel with box `(x0, y0, x1, y1)` (exclusive
+/// ends) of `image`, clear of its edge, against the panel's own ground, as
+/// masks of the whole image: for a panel the caller knows of (one that was
+/// not square in the photo). Empty where its ground cannot be segmented.
+pub fn candidates_inside(image: &RgbImage, opts: &SegmentOptions, panel_box: (u32, u32, u32, u32)) -> Vec<Candidate> {
+    distinct(image.dimensions(), inside_panel(image, opts, 0, panel_box))
+}
+
+/// `found` (row-major masks of a `w` x `h` image) as candidates, the first
+/// of any two alike kept.
+fn distinct((w, h): (u32, u32), found: Vec<(Vec<bool>, Method)>) -> Vec<Candidate> {
     let mut kept: Vec<(Vec<bool>, Method)> = Vec::new();
-    for (garment, method) in candidates_in(image, opts, 0)? {
+    for (garment, method) in found {
         if !kept.iter().any(|(k, _)| alike(k, &garment)) {
             kept.push((garment, method));
         }
     }
     let image_of = |g: &[bool]| GrayImage::from_fn(w, h, |x, y| Luma([if g[(y * w + x) as usize] { 255 } else { 0 }]));
-    Ok(kept.into_iter().map(|(g, method)| Candidate { mask: image_of(&g), method }).collect())
+    kept.into_iter().map(|(g, method)| Candidate { mask: image_of(&g), method }).collect()
 }
 
 /// Least IoU at which two candidates count as the same mask.
