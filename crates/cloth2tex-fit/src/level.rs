@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use cloth2tex_segment::Candidate;
 
-use crate::review::{MAX_BOX_FILL, PANEL_BOX_SHARE};
+use crate::review::nearly_a_rectangle;
 use crate::{MaskSource, View};
 
 /// Largest tilt searched either way (degrees).
@@ -225,11 +225,7 @@ pub fn ground_colour(image: &RgbImage, mask: &GrayImage) -> [u8; 3] {
     if ground.is_empty() {
         return [255; 3];
     }
-    std::array::from_fn(|c| {
-        let mut v: Vec<u8> = ground.iter().map(|p| p[c]).collect();
-        v.sort_unstable();
-        v[v.len() / 2]
-    })
+    cloth2tex_segment::median_colour(&ground)
 }
 
 /// Where `mask` is a page on `image` (nearly a rectangle, as the review
@@ -244,7 +240,7 @@ pub fn inside_page(image: &RgbImage, mask: &GrayImage) -> Option<Vec<Candidate>>
     let area = mask.pixels().filter(|p| p[0] > 127).count() as f32;
     let (x0, y0, x1, y1) = crate::frame::mask_box(mask);
     let box_area = (x1 - x0) * (y1 - y0);
-    if area == 0.0 || area <= MAX_BOX_FILL * box_area || box_area <= PANEL_BOX_SHARE * (w * h) as f32 {
+    if area == 0.0 || !nearly_a_rectangle(area / box_area, box_area / (w * h) as f32) {
         return None;
     }
     let found = cloth2tex_segment::candidates_inside(image, &cloth2tex_segment::SegmentOptions::default(), (x0 as u32, y0 as u32, x1 as u32, y1 as u32));

@@ -64,6 +64,13 @@ pub const MIN_SCALING_IOU: f32 = 0.7;
 /// gradual change of colour (a soft shadow or halo taken with the garment).
 pub const MIN_EDGE_SHARE: f32 = 0.25;
 
+/// Whether a mask that fills `box_fill` of its box, a box covering
+/// `box_share` of the photo, is nearly a rectangle: a frame or panel, not
+/// a garment.
+pub(crate) fn nearly_a_rectangle(box_fill: f32, box_share: f32) -> bool {
+    box_fill > MAX_BOX_FILL && box_share > PANEL_BOX_SHARE
+}
+
 impl MaskFigures {
     /// The figures of `mask` (garment > 127) on `photo`.
     pub fn of(photo: &RgbImage, mask: &GrayImage) -> Self {
@@ -109,7 +116,7 @@ impl MaskFigures {
         if self.borders >= 2 {
             out.push(format!("the {name} mask runs along {} sides of the photo", self.borders));
         }
-        if self.box_fill > MAX_BOX_FILL && self.box_share > PANEL_BOX_SHARE {
+        if nearly_a_rectangle(self.box_fill, self.box_share) {
             out.push(format!("the {name} mask is nearly a rectangle ({:.0}% of its box): a frame or panel, not a garment", 100.0 * self.box_fill));
         }
         if self.background_share > MAX_BACKGROUND_SHARE {

@@ -88,8 +88,8 @@ fn ring_pixels(image: &image::RgbImage) -> impl Iterator<Item = (u32, u32, [u8; 
     image.enumerate_pixels().filter(move |(x, y, _)| in_ring(*x, *y, w, h, RING)).map(|(x, y, p)| (x, y, p.0))
 }
 
-/// The per-channel median of `pixels`.
-fn median_colour(pixels: &[[u8; 3]]) -> [u8; 3] {
+/// The per-channel median of `pixels` (not empty).
+pub fn median_colour(pixels: &[[u8; 3]]) -> [u8; 3] {
     std::array::from_fn(|c| {
         let mut v: Vec<u8> = pixels.iter().map(|p| p[c]).collect();
         v.sort_unstable();

@@ -10,7 +10,7 @@ mod regions;
 
 use image::{GrayImage, Luma, RgbImage};
 
-pub use background::{border_colour, Background};
+pub use background::{border_colour, median_colour, Background};
 pub use regions::connected_regions;
 
 /// Why a photo cannot be segmented.
