@@ -12,6 +12,13 @@
 //! a print or a seam count as outliers and the many small steps of the
 //! shading decide the fit. Differences fix the shading up to a constant:
 //! a texel facing its camera squarely keeps its photographed colour.
+//!
+//! White light scales red, green and blue alike, so it leaves the
+//! chromaticity (log red/green, log blue/green) unchanged. The
+//! chromaticity's differences enter the fit as two more columns that are
+//! not divided out: a step of luminance that comes with a change of hue
+//! (a dye fading from green to pink across the garment) is the fabric's,
+//! not the light's.
 
 use image::{Rgba, RgbaImage};
 
@@ -35,6 +42,8 @@ const MAX_GAIN: f64 = 2.0;
 /// Terms of the shading model: the normal's components and the squares of
 /// x and y (z² = 1 - x² - y² for a unit normal).
 const TERMS: usize = 5;
+/// Columns of the fit: the shading terms, then the two chromaticities.
+const COLUMNS: usize = TERMS + 2;
 
 /// The fitted shading: log shading = `coefficients` . terms(normal),
 /// zero for a normal facing the camera.
@@ -59,12 +68,14 @@ pub fn fit_shading(coarse: Coarse) -> Option<Shading> {
     assert_eq!(coarse.normals.dimensions(), (w, h), "delighting needs the normal map");
     let step = w.max(h).div_ceil(FIT_SIDE).max(1);
     let (gw, gh) = (w.div_ceil(step), h.div_ceil(step));
-    // Per grid point: the normal's terms and the log luminance, if observed.
-    let grid: Vec<Option<([f64; TERMS], f64)>> = (0..gh * gw)
+    // Per grid point: the columns and the log luminance, if observed.
+    let grid: Vec<Option<([f64; COLUMNS], f64)>> = (0..gh * gw)
         .map(|i| {
             let (x, y) = ((i % gw) * step, (i / gw) * step);
             let n = normal_at(coarse, x, y)?;
-            Some((terms(n), log_luminance(coarse.texture.get_pixel(x, y))))
+            let p = coarse.texture.get_pixel(x, y);
+            let (t, c) = (terms(n), chromaticity(p));
+            Some((std::array::from_fn(|k| if k < TERMS { t[k] } else { c[k - TERMS] }), log_luminance(p)))
         })
         .collect();
     let mut rows = Vec::new();
@@ -82,14 +93,14 @@ pub fn fit_shading(coarse: Coarse) -> Option<Shading> {
         return None;
     }
     let mut weights = vec![1.0; rows.len()];
-    let mut c = [0.0; TERMS];
+    let mut c = [0.0; COLUMNS];
     for _ in 0..ROUNDS {
         c = weighted_least_squares(&rows, &weights)?;
         for (w, (t, d)) in weights.iter_mut().zip(&rows) {
             *w = 1.0 / (d - dot(&c, t)).abs().max(L1_FLOOR);
         }
     }
-    Some(Shading { coefficients: c })
+    Some(Shading { coefficients: std::array::from_fn(|k| c[k]) })
 }
 
 /// `coarse`'s texture with the shading fitted to it divided out of its
@@ -127,24 +138,30 @@ fn log_luminance(p: &Rgba<u8>) -> f64 {
     ((p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0).max(2.0).ln()
 }
 
+/// Log red/green and log blue/green (channels floored at 2): unchanged by white light.
+fn chromaticity(p: &Rgba<u8>) -> [f64; 2] {
+    let log = |c: u8| (c as f64).max(2.0).ln();
+    [log(p[0]) - log(p[1]), log(p[2]) - log(p[1])]
+}
+
 fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     a.iter().zip(b).map(|(a, b)| a * b).sum()
 }
 
 /// Minimises sum w (d - c . t)² over c (with a tiny ridge); none if the
 /// system is singular.
-fn weighted_least_squares(rows: &[([f64; TERMS], f64)], weights: &[f64]) -> Option<[f64; TERMS]> {
-    let mut a = [[0.0; TERMS]; TERMS];
-    let mut b = [0.0; TERMS];
+fn weighted_least_squares(rows: &[([f64; COLUMNS], f64)], weights: &[f64]) -> Option<[f64; COLUMNS]> {
+    let mut a = [[0.0; COLUMNS]; COLUMNS];
+    let mut b = [0.0; COLUMNS];
     for ((t, d), w) in rows.iter().zip(weights) {
-        for i in 0..TERMS {
+        for i in 0..COLUMNS {
             b[i] += w * t[i] * d;
-            for j in 0..TERMS {
+            for j in 0..COLUMNS {
                 a[i][j] += w * t[i] * t[j];
             }
         }
     }
-    let scale = (0..TERMS).map(|i| a[i][i]).fold(0.0, f64::max);
+    let scale = (0..COLUMNS).map(|i| a[i][i]).fold(0.0, f64::max);
     for (i, row) in a.iter_mut().enumerate() {
         row[i] += 1e-9 * scale + 1e-12;
     }
@@ -249,6 +266,29 @@ mod tests {
             assert!((fitted.factor(n) - 1.0).abs() < 0.01, "{n:?}: {}", fitted.factor(n));
         }
         assert!(mean_abs(&delit, &albedo) < 0.5);
+    }
+
+    #[test]
+    fn a_dye_fading_across_the_garment_is_not_read_as_light() {
+        // Green fading to pink from left to right, as the normal turns: unlit,
+        // the luminance rises with the normal's x like a key light from the right.
+        // Read by luminance alone, it was light: factors 0.69 and 1.30 at the
+        // two sides, a mean change of 24 levels. The chromaticity columns
+        // explain most of it (0.91 and 1.13, 8 levels; a hue that changes
+        // along a curve is not a linear function of luminance).
+        let (green, pink) = ([50.0, 150.0, 80.0], [250.0, 140.0, 170.0]);
+        let dye = RgbaImage::from_fn(SIDE, SIDE, |x, _| {
+            let t = x as f64 / (SIDE - 1) as f64;
+            let c: [u8; 3] = std::array::from_fn(|k| (green[k] * (1.0 - t) + pink[k] * t).round() as u8);
+            Rgba([c[0], c[1], c[2], 255])
+        });
+        let (normals, observed) = (cylinder(), all(255));
+        let (delit, fitted) = delight(Coarse { texture: &dye, observed: &observed, panels: &observed, normals: &normals });
+        let fitted = fitted.expect("enough texels to fit");
+        for n in [[0.85, 0.0, 0.5], [-0.85, 0.0, 0.5]] {
+            assert!((fitted.factor(n) - 1.0).abs() < 0.15, "{n:?}: {}", fitted.factor(n));
+        }
+        assert!(mean_abs(&delit, &dye) < 12.0, "mean change {:.2}", mean_abs(&delit, &dye));
     }
 
     #[test]
