@@ -131,10 +131,13 @@ pub(crate) fn scale_in_frames(template: &Template, views: &[&View; 2], work_size
     (wider, scaled)
 }
 
-/// How many candidates automatic scaling tries in one frame on the grid
-/// (the progress total: the search may go on past an end of the grid).
+/// How many candidates automatic scaling tries in one frame on the grids
+/// and in a compass search that never moves (the progress total: the
+/// search may go on past an end of the grid, and each compass move adds more).
 pub(crate) fn planned_candidates(template: &Template) -> usize {
-    ASPECTS.len() + pose_shapes(template).count() * POSE_WEIGHTS.len()
+    let shapes = pose_shapes(template).count();
+    let halvings = (COMPASS_START / COMPASS_END).log2() as usize + 1;
+    ASPECTS.len() + shapes * POSE_WEIGHTS.len() + halvings * 2 * (shapes + 1)
 }
 
 /// A candidate of automatic scaling and its score (both views' IoU, less
@@ -151,7 +154,10 @@ struct Candidate {
 /// every stretch of [`ASPECTS`] (and on past an end of it while that end is
 /// the best), the best camera per view for each, the best stretch for both;
 /// then, at that stretch, each blendshape in turn at the weights of
-/// [`POSE_WEIGHTS`], kept at the best weight where it raises the score.
+/// [`POSE_WEIGHTS`], kept at the best weight where it raises the score;
+/// then a compass search from there over the stretch and the weights kept,
+/// together, its step halved from [`COMPASS_START`] to [`COMPASS_END`]
+/// whenever no move raises the score.
 fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
     let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
         .iter()
@@ -166,7 +172,7 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame],
     let mut best: Option<Candidate> = None;
     let mut tried = 0;
     // Scores a candidate and keeps it if it is the best so far.
-    let mut try_candidate = |aspect: f32, pose: Vec<(String, f32)>, best: &mut Option<Candidate>| {
+    let mut try_candidate = |aspect: f32, pose: Vec<(String, f32)>, best: &mut Option<Candidate>| -> bool {
         let candidate = stretch(posed(template, &pose), aspect);
         let cameras: Vec<(OrthoCamera, f32)> = prepared
             .par_iter()
@@ -176,11 +182,15 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame],
         let score = cameras.iter().map(|c| c.1).sum::<f32>();
         events(Event::Step(tried, 2.0 - score));
         tried += 1;
-        if best.as_ref().is_none_or(|b| score > b.score) {
+        let better = best.as_ref().is_none_or(|b| score > b.score);
+        if better {
             *best = Some(Candidate { score, aspect, pose, template: candidate, cameras });
         }
+        better
     };
-    ASPECTS.iter().for_each(|&a| try_candidate(a, Vec::new(), &mut best));
+    ASPECTS.iter().for_each(|&a| {
+        try_candidate(a, Vec::new(), &mut best);
+    });
     // Beyond the grid while the best stretch is the last one on that side.
     for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
         while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
@@ -196,12 +206,57 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame],
             try_candidate(aspect, trial, &mut best);
         }
     }
+    // Then a compass search from there over the stretch and the weights the
+    // grid kept, all at once: a stretch chosen at rest can stand in for a pose.
+    let names: Vec<String> = best.as_ref().expect("a best candidate").pose.iter().map(|(n, _)| n.clone()).collect();
+    let mut step = COMPASS_START;
+    while step >= COMPASS_END {
+        let b = best.as_ref().expect("a best candidate");
+        let (aspect, weights): (f32, Vec<f32>) = (b.aspect, names.iter().map(|n| weight_of(&b.pose, n)).collect());
+        let mut moved = false;
+        'moves: for k in 0..=names.len() {
+            for sign in [1.0, -1.0] {
+                let (mut a, mut w) = (aspect, weights.clone());
+                if k == names.len() {
+                    a *= 1.0 + sign * step * ASPECT_PER_STEP;
+                } else {
+                    w[k] = (w[k] + sign * step).clamp(0.0, 1.0);
+                    if w[k] == weights[k] {
+                        continue;
+                    }
+                }
+                if try_candidate(a, names.iter().cloned().zip(w).filter(|(_, w)| *w > 0.0).collect(), &mut best) {
+                    moved = true;
+                    break 'moves;
+                }
+            }
+        }
+        if !moved {
+            step /= 2.0;
+        }
+    }
     let Candidate { aspect, pose, template, cameras, .. } = best.expect("a best candidate");
     Scaled { aspect, pose, template, cameras, prepared }
 }
 
 /// Blendshape weights tried by automatic scaling, one blendshape at a time.
 const POSE_WEIGHTS: [f32; 4] = [0.25, 0.5, 0.75, 1.0];
+/// First step of the compass search on the stretch and pose weights. The
+/// grid chooses the stretch at rest and each weight with the others fixed,
+/// so a stretch of 0.8 could stand in for raised sleeves. The search moves
+/// only the blendshapes the grid kept: over every one, it also found poses
+/// that fit bare catalog photos' noisier masks better but distorted the
+/// texture (CHANGELOG, Tried and dropped).
+const COMPASS_START: f32 = 0.25;
+/// Last step of the compass search.
+const COMPASS_END: f32 = 1.0 / 32.0;
+/// The stretch's relative change per unit of compass step.
+const ASPECT_PER_STEP: f32 = 0.2;
+
+/// The weight of blendshape `name` in `pose` (0 when left out).
+fn weight_of(pose: &[(String, f32)], name: &str) -> f32 {
+    pose.iter().filter(|(n, _)| n == name).map(|(_, w)| w).sum()
+}
 
 /// The blendshapes the pose search tries: those that move the surface more
 /// within the image plane than in depth. The front and back silhouettes see

@@ -162,6 +162,22 @@ fn automatic_scaling_recovers_a_sleeve_pose() {
 }
 
 #[test]
+fn automatic_scaling_finds_a_pose_that_a_stretch_stood_in_for() {
+    use cloth2tex_fit::{FitConfig, Fitter, TextureSize};
+    // Sleeves raised, as in a synthetic validation pair. The grid alone,
+    // which chooses the stretch at rest first, ended at a stretch of 0.71
+    // and sleeve_raise 0.5 (IoU 0.81).
+    let t = Template::builtin("sweatshirt", &BuildOptions::default()).unwrap();
+    let pose = [("sleeve_raise".to_string(), 1.0)];
+    let views = rendered_views(&t.posed(&pose).unwrap(), "pose-two");
+    let fitter = Fitter::new(FitConfig { steps: 1, texture_size: TextureSize::Fixed(64), ..FitConfig::default() });
+    let report = fitter.fit(&t, &views[0], &views[1], &mut |_| {}).unwrap().report;
+    assert!(report.scaling_iou.iter().all(|&iou| iou > 0.97), "IoU after scaling {:?}, pose {:?}", report.scaling_iou, report.pose);
+    assert!((0.95..=1.05).contains(&report.aspect), "stretch {} standing in for the pose {:?}", report.aspect, report.pose);
+    assert!(report.pose.get("sleeve_raise").is_some_and(|w| *w >= 0.8), "pose {:?}", report.pose);
+}
+
+#[test]
 fn the_template_undoes_a_shadow_pass_only_where_it_took_part_of_the_garment() {
     use cloth2tex_fit::MaskSource;
     use cloth2tex_segment::{morphology::dilate, Candidate, Method};
