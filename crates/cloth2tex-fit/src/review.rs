@@ -15,7 +15,9 @@ pub struct MaskFigures {
     pub coverage: f32,
     /// Image sides along which the mask runs for more than [`BORDER_RUN`] of the side.
     pub borders: u32,
-    /// Share of its bounding box the mask fills.
+    /// Share of its bounding box the mask fills; where the mask leans (see
+    /// [`crate::Tilt::needs_levelling`]), the larger of that and its share
+    /// of the box turned upright with it.
     pub box_fill: f32,
     /// Share of the box the mask covers in the photo (box area / photo area).
     pub box_share: f32,
@@ -87,6 +89,15 @@ impl MaskFigures {
         ];
         let total = (w * h) as f32;
         let box_area = if area == 0 { 1.0 } else { (x1 - x0) * (y1 - y0) };
+        let fill = |m: &GrayImage| {
+            let (x0, y0, x1, y1) = crate::frame::mask_box(m);
+            m.pixels().filter(|p| p[0] > 127).count() as f32 / ((x1 - x0) * (y1 - y0)).max(1.0)
+        };
+        // A page pasted askew fills its own box as squarely as an upright one.
+        let box_fill = match crate::tilt(mask).filter(crate::Tilt::needs_levelling) {
+            Some(t) => (area as f32 / box_area).max(fill(&crate::Levelling::new(-t.degrees, (w, h)).mask(mask))),
+            None => area as f32 / box_area,
+        };
         let ring = cloth2tex_segment::border_colour(photo);
         let background = photo
             .pixels()
@@ -96,7 +107,7 @@ impl MaskFigures {
         MaskFigures {
             coverage: area as f32 / total,
             borders: sides.iter().filter(|&&s| s).count() as u32,
-            box_fill: area as f32 / box_area,
+            box_fill,
             box_share: box_area / total,
             background_share: background as f32 / area.max(1) as f32,
             box_aspect: if area == 0 { 1.0 } else { (y1 - y0) / (x1 - x0) },

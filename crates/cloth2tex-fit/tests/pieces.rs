@@ -295,7 +295,8 @@ fn a_photo_pasted_askew_inside_a_frame_is_levelled_and_segmented_inside_its_page
         assert!(view.mask_how.as_deref().is_some_and(|h| h.contains("inside the page")), "{:?}", view.mask_how);
     }
     assert!(!fitter(true).review(&t, &askew[0].0, &askew[1].0).review);
-    // Kept leaning, the page fills too little of its box to be told from a garment.
+    // Kept leaning, the page fills only about 83% of its upright box, but
+    // nearly all of its own: the review flags it.
     let kept = fitter(false).review(&t, &askew[0].0, &askew[1].0);
-    assert!(!kept.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{kept:?}");
+    assert!(kept.review && kept.reasons.iter().any(|r| r.contains("nearly a rectangle")), "{kept:?}");
 }
