@@ -103,3 +103,14 @@ pub fn mask_box(mask: &GrayImage) -> (f32, f32, f32, f32) {
     }
     (x0 as f32, y0 as f32, x1 as f32 + 1.0, y1 as f32 + 1.0)
 }
+
+/// Share of its bounding box (see [`mask_box`]) that the mask's garment
+/// pixels fill; 0 for an empty mask.
+pub(crate) fn box_fill(mask: &GrayImage) -> f32 {
+    let area = mask.pixels().filter(|p| p[0] > 127).count();
+    if area == 0 {
+        return 0.0;
+    }
+    let (x0, y0, x1, y1) = mask_box(mask);
+    area as f32 / ((x1 - x0) * (y1 - y0))
+}

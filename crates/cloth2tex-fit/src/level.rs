@@ -237,10 +237,9 @@ pub fn ground_colour(image: &RgbImage, mask: &GrayImage) -> [u8; 3] {
 /// square once upright, but the page around it is not.
 pub fn inside_page(image: &RgbImage, mask: &GrayImage) -> Option<Vec<Candidate>> {
     let (w, h) = mask.dimensions();
-    let area = mask.pixels().filter(|p| p[0] > 127).count() as f32;
+    let fill = crate::frame::box_fill(mask);
     let (x0, y0, x1, y1) = crate::frame::mask_box(mask);
-    let box_area = (x1 - x0) * (y1 - y0);
-    if area == 0.0 || !nearly_a_rectangle(area / box_area, box_area / (w * h) as f32) {
+    if fill == 0.0 || !nearly_a_rectangle(fill, (x1 - x0) * (y1 - y0) / (w * h) as f32) {
         return None;
     }
     let found = cloth2tex_segment::candidates_inside(image, &cloth2tex_segment::SegmentOptions::default(), (x0 as u32, y0 as u32, x1 as u32, y1 as u32));

@@ -89,13 +89,9 @@ impl MaskFigures {
         ];
         let total = (w * h) as f32;
         let box_area = if area == 0 { 1.0 } else { (x1 - x0) * (y1 - y0) };
-        let fill = |m: &GrayImage| {
-            let (x0, y0, x1, y1) = crate::frame::mask_box(m);
-            m.pixels().filter(|p| p[0] > 127).count() as f32 / ((x1 - x0) * (y1 - y0)).max(1.0)
-        };
         // A page pasted askew fills its own box as squarely as an upright one.
         let box_fill = match crate::tilt(mask).filter(crate::Tilt::needs_levelling) {
-            Some(t) => (area as f32 / box_area).max(fill(&crate::Levelling::new(-t.degrees, (w, h)).mask(mask))),
+            Some(t) => (area as f32 / box_area).max(crate::frame::box_fill(&crate::Levelling::new(-t.degrees, (w, h)).mask(mask))),
             None => area as f32 / box_area,
         };
         let ring = cloth2tex_segment::border_colour(photo);
