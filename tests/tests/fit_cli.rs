@@ -93,6 +93,14 @@ fn bad_fit_input_fails_cleanly() {
     let t = text.to_str().unwrap();
     assert_fails_with(&run(&["fit", "--front", t, "--back", t, "--category", "tshirt", "--out", o]), &["notes.png", "not a readable image"]);
     assert_fails_with(&run(&["fit", "--example", "cape", "--out", o]), &["unknown category `cape`"]);
+    // A folder is named as one, and a template's file error is said once.
+    let d = dir.to_str().unwrap();
+    assert_fails_with(&run(&["fit", "--front", d, "--back", d, "--category", "tshirt", "--out", o]), &["badfit", "is a folder, not an image file"]);
+    let obj = dir.join("nope.obj");
+    let lm = dir.join("nope.json");
+    let template = run(&["fit", "--front", m, "--back", m, "--template", obj.to_str().unwrap(), "--template-landmarks", lm.to_str().unwrap(), "--out", o]);
+    let err = String::from_utf8_lossy(&template.stderr);
+    assert!(!template.status.success() && err.contains("nope.obj") && err.matches("no such file").count() == 1, "{err}");
     // An unknown choice is refused by the parser, which lists the known ones.
     let magic = run(&["fit", "--example", "tshirt", "--out", o, "--inpaint", "magic"]);
     let err = String::from_utf8_lossy(&magic.stderr);

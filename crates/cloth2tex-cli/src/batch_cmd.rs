@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use cloth2tex::staging::unwinding;
+use cloth2tex::staging::{chain, unwinding};
 use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
 use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -173,7 +173,7 @@ fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, pa
     });
     match result {
         Ok((iou, notes)) => outcome("done", Some(iou), None, notes),
-        Err(e) => outcome("failed", None, Some(e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ")), Default::default()),
+        Err(e) => outcome("failed", None, Some(chain(&*e)), Default::default()),
     }
 }
 

@@ -61,6 +61,9 @@ pub const MIN_MASK_PIXELS: usize = 256;
 /// of an orientation applied.
 pub fn open_image(path: &Path, warn: &mut dyn FnMut(String)) -> Result<image::DynamicImage, FitError> {
     let bad = |m: String| FitError::Input(format!("{}: {m}", path.display()));
+    if path.is_dir() {
+        return Err(bad("is a folder, not an image file".into()));
+    }
     if !path.is_file() {
         return Err(bad("no such file".into()));
     }

@@ -77,6 +77,8 @@ fn inputs_are_checked_with_clear_messages() {
     assert!(err.contains("small.png") && err.contains("20x30"), "{err}");
     let err = View::load(&dir.join("nope.jpg"), None, None, &mut warn).unwrap_err().to_string();
     assert!(err.contains("nope.jpg") && err.contains("no such file"), "{err}");
+    let err = View::load(&dir, None, None, &mut warn).unwrap_err().to_string();
+    assert!(err.contains(&dir.display().to_string()) && err.contains("is a folder"), "{err}");
     let text = dir.join("text.png");
     std::fs::write(&text, "hello").unwrap();
     let err = View::load(&text, None, None, &mut warn).unwrap_err().to_string();

@@ -118,7 +118,9 @@ fn broken_inputs_give_errors_that_name_the_file() {
     let err = io::obj::read(&obj).unwrap_err().to_string();
     assert!(err.contains("broken.obj"), "{err}");
     let missing = io::obj::read(&dir.join("nope.obj")).unwrap_err().to_string();
-    assert!(missing.contains("nope.obj"), "{missing}");
+    assert!(missing.contains("nope.obj") && missing.contains("no such file"), "{missing}");
+    let folder = io::obj::read(&dir).unwrap_err().to_string();
+    assert!(folder.contains("broken") && folder.contains("is a folder"), "{folder}");
 
     let t = Template::builtin("skirt", &BuildOptions { vertices: 1000, ..Default::default() }).unwrap();
     io::obj::write(&t.mesh, &dir, "skirt", None).unwrap();

@@ -64,12 +64,16 @@ fn move_into(stage: &Path, dir: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-/// An error and its sources, joined by ": ".
+/// An error and its sources, joined by ": " (a source that the error
+/// before it already ends with is said once).
 pub fn chain(e: &(dyn StdError + 'static)) -> String {
     let mut parts = vec![e.to_string()];
     let mut source = e.source();
     while let Some(s) = source {
-        parts.push(s.to_string());
+        let text = s.to_string();
+        if !parts.last().is_some_and(|p| p.ends_with(&text)) {
+            parts.push(text);
+        }
         source = s.source();
     }
     parts.join(": ")
@@ -118,6 +122,13 @@ pub fn save_png(img: &image::RgbaImage, path: &Path) -> Result<Vec<u8>, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_source_that_the_error_already_says_is_said_once() {
+        let e = cloth2tex_mesh::Error::io(Path::new("a.obj"), std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"));
+        assert!(e.source().is_some(), "the test needs an error with a source");
+        assert_eq!(chain(&e), "a.obj: no such file");
+    }
 
     #[test]
     fn a_panic_is_an_error_and_stale_stages_go() {

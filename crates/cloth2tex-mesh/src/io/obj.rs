@@ -35,6 +35,9 @@ pub fn write(mesh: &Mesh, dir: &Path, stem: &str, texture: Option<&str>) -> Resu
 /// Reads an OBJ (all its objects merged, polygons triangulated). It must
 /// have faces and texture coordinates.
 pub fn read(path: &Path) -> Result<Mesh, Error> {
+    if path.is_dir() {
+        return Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a folder, not an OBJ file")));
+    }
     if !path.is_file() {
         return Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")));
     }
