@@ -50,6 +50,10 @@ struct Args {
     /// Weight of the L1 term inside the UV panels (0: pure Pix2PixHD).
     #[arg(long, default_value_t = 10.0)]
     l1: f32,
+    /// Weight of the SSIM term inside the UV panels (one minus the
+    /// evaluation's SSIM; 0: not computed).
+    #[arg(long, default_value_t = 0.0)]
+    ssim: f32,
     /// Weight of the feature-matching term.
     #[arg(long, default_value_t = 10.0)]
     feature_matching: f32,
@@ -149,9 +153,9 @@ fn run(args: Args) -> Result<()> {
     let delight = select_band.as_ref().map_or(!args.keep_light, |m| m.delight);
     let dconf = DiscriminatorConfig { input: gconf.inputs() + 3, channels: args.d_channels, layers: 3, scales: 2 };
     gconf.check().map_err(anyhow::Error::msg)?;
-    let weights = [args.l1, args.feature_matching, args.adversarial];
+    let weights = [args.l1, args.ssim, args.feature_matching, args.adversarial];
     if !(args.lr.is_finite() && args.lr > 0.0) || !weights.iter().all(|w| w.is_finite() && *w >= 0.0) {
-        bail!("--lr must be a finite number > 0, --l1, --feature-matching and --adversarial finite numbers >= 0");
+        bail!("--lr must be a finite number > 0, --l1, --ssim, --feature-matching and --adversarial finite numbers >= 0");
     }
     if !(1..=64).contains(&args.d_channels) || args.epochs > 10_000 {
         bail!("--d-channels must lie in 1-64 and --epochs in 1-10000");
@@ -231,8 +235,11 @@ fn run(args: Args) -> Result<()> {
         for &i in &order {
             let (x, y, m) = train[i].tensors(rng.next_u64() & 1 == 1, &device);
             let fake = generator.forward(x.clone());
-            let l1 = losses::masked_l1(fake.clone(), y.clone(), m);
+            let l1 = losses::masked_l1(fake.clone(), y.clone(), m.clone());
             let mut loss_g = l1.clone() * args.l1;
+            if args.ssim > 0.0 {
+                loss_g = loss_g + losses::ssim_loss(fake.clone(), y.clone(), m) * args.ssim;
+            }
             let mut terms = [0.0, 0.0, 0.0, l1.clone().into_scalar::<f32>() as f64];
 
             if args.adversarial > 0.0 {
