@@ -4,7 +4,8 @@
 const SIGMA: f64 = 1.5;
 const RADIUS: i64 = 5;
 
-fn taps() -> [f64; 11] {
+/// The window's 11 taps (they sum to 1); the 2D window is their outer product.
+pub fn taps() -> [f64; 11] {
     let mut k = [0.0; 11];
     for (i, t) in k.iter_mut().enumerate() {
         let x = i as f64 - RADIUS as f64;

@@ -11,10 +11,12 @@ mod overlap;
 pub use overlap::{iou, mask_iou};
 
 use gaussian::blur;
+pub use gaussian::taps as ssim_window;
 
 /// SSIM's stabilisers for 8-bit data: (0.01 * 255)^2 and (0.03 * 255)^2.
-const C1: f64 = 6.5025;
-const C2: f64 = 58.5225;
+pub const C1: f64 = 6.5025;
+/// See [`C1`].
+pub const C2: f64 = 58.5225;
 
 /// Border that scikit-image crops from the SSIM map before averaging
 /// (half the 11-tap Gaussian window).

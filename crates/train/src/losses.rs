@@ -40,13 +40,6 @@ pub fn masked_l1(a: Tensor<4>, b: Tensor<4>, mask: Tensor<4>) -> Tensor<1> {
     ((a - b).abs() * mask).sum() / count
 }
 
-/// Taps of SSIM's Gaussian window (sigma 1.5, 11 taps), as the evaluation's.
-fn gaussian_taps() -> [f32; 11] {
-    let k: [f32; 11] = std::array::from_fn(|i| (-((i as f32 - 5.0).powi(2)) / (2.0 * 1.5 * 1.5)).exp());
-    let s: f32 = k.iter().sum();
-    k.map(|t| t / s)
-}
-
 /// `t` padded by `p` on both sides of dimension `dim`, half-sample
 /// symmetric (`d c b a | a b c d`), as the evaluation's blur mirrors.
 fn mirrored(t: Tensor<4>, dim: usize, p: usize) -> Tensor<4> {
@@ -65,8 +58,8 @@ pub fn ssim_loss(a: Tensor<4>, b: Tensor<4>, mask: Tensor<4>) -> Tensor<1> {
     let c = a.dims()[1];
     let to_levels = |x: Tensor<4>| (x * mask.clone() + mask.clone() - 1.0) * 127.5 + 127.5;
     let (x, y) = (to_levels(a), to_levels(b));
-    let taps = gaussian_taps();
-    let kernel: Vec<f32> = (0..c).flat_map(|_| (0..121).map(|i| taps[i / 11] * taps[i % 11])).collect();
+    let taps = cloth2tex_metrics::ssim_window();
+    let kernel: Vec<f32> = (0..c).flat_map(|_| (0..121).map(|i| (taps[i / 11] * taps[i % 11]) as f32)).collect();
     let weight = Tensor::<4>::from_data(TensorData::new(kernel, [c, 1, 11, 11]), &device);
     let window = |t: Tensor<4>| {
         let padded = mirrored(mirrored(t, 2, 5), 3, 5);
@@ -76,7 +69,7 @@ pub fn ssim_loss(a: Tensor<4>, b: Tensor<4>, mask: Tensor<4>) -> Tensor<1> {
     let vx = window(x.clone() * x.clone()) - ux.clone() * ux.clone();
     let vy = window(y.clone() * y.clone()) - uy.clone() * uy.clone();
     let vxy = window(x * y) - ux.clone() * uy.clone();
-    let (c1, c2) = (6.5025, 58.5225);
+    let (c1, c2) = (cloth2tex_metrics::C1 as f32, cloth2tex_metrics::C2 as f32);
     let map = ((ux.clone() * uy.clone() * 2.0 + c1) * (vxy * 2.0 + c2)) / ((ux.clone() * ux + uy.clone() * uy + c1) * (vx + vy + c2));
     let count = mask.clone().sum() * c as f32 + 1e-6;
     -(map * mask).sum() / count + 1.0
