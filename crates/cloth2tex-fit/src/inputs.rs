@@ -61,12 +61,7 @@ pub const MIN_MASK_PIXELS: usize = 256;
 /// of an orientation applied.
 pub fn open_image(path: &Path, warn: &mut dyn FnMut(String)) -> Result<image::DynamicImage, FitError> {
     let bad = |m: String| FitError::Input(format!("{}: {m}", path.display()));
-    if path.is_dir() {
-        return Err(bad("is a folder, not an image file".into()));
-    }
-    if !path.is_file() {
-        return Err(bad("no such file".into()));
-    }
+    cloth2tex_mesh::io::require_file(path, "an image file").map_err(|e| bad(e.to_string()))?;
     let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read ({e})")))?;
     let reader = || image::ImageReader::new(std::io::Cursor::new(&bytes)).with_guessed_format().expect("reading from memory");
     let unreadable = |e: image::ImageError| bad(format!("not a readable image ({e})"));

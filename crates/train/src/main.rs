@@ -231,16 +231,18 @@ fn run(args: Args) -> Result<()> {
         let mut rng = SplitMix64(args.seed ^ (epoch as u64).wrapping_mul(0xD1B5));
         let progress = bar(order.len(), &format!("epoch {}", epoch + 1));
         let start = Instant::now();
-        let mut sums = [0f64; 4];
+        let mut sums = [0f64; 5];
         for &i in &order {
             let (x, y, m) = train[i].tensors(rng.next_u64() & 1 == 1, &device);
             let fake = generator.forward(x.clone());
             let l1 = losses::masked_l1(fake.clone(), y.clone(), m.clone());
             let mut loss_g = l1.clone() * args.l1;
+            let mut terms = [0.0, 0.0, 0.0, l1.clone().into_scalar::<f32>() as f64, 0.0];
             if args.ssim > 0.0 {
-                loss_g = loss_g + losses::ssim_loss(fake.clone(), y.clone(), m) * args.ssim;
+                let ssim = losses::ssim_loss(fake.clone(), y.clone(), m);
+                terms[4] = ssim.clone().into_scalar::<f32>() as f64;
+                loss_g = loss_g + ssim * args.ssim;
             }
-            let mut terms = [0.0, 0.0, 0.0, l1.clone().into_scalar::<f32>() as f64];
 
             if args.adversarial > 0.0 {
                 // Discriminator: real -> 1, generated -> 0.
@@ -291,6 +293,7 @@ fn run(args: Args) -> Result<()> {
             loss_gan: sums[1] / n,
             loss_fm: sums[2] / n,
             loss_l1: sums[3] / n,
+            loss_ssim: sums[4] / n,
             val_ssim: scores.ssim,
             val_psnr: scores.psnr,
             band,

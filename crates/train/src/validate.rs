@@ -91,6 +91,7 @@ pub struct Row {
     pub loss_gan: f64,
     pub loss_fm: f64,
     pub loss_l1: f64,
+    pub loss_ssim: f64,
     pub val_ssim: f64,
     pub val_psnr: f64,
     pub band: u32,
@@ -105,26 +106,58 @@ pub struct Row {
 /// The CSV training log.
 pub struct Log {
     file: std::fs::File,
+    /// The columns of the file's header: a resumed run keeps those of the
+    /// log it appends to, so a log begun before a column was added stays whole.
+    columns: Vec<String>,
 }
 
-const HEADER: &str = "epoch,lr,loss_d,loss_gan,loss_fm,loss_l1,val_ssim,val_psnr,band,ns_ssim,ns_psnr,seconds,samples_per_second,whole_ssim,whole_psnr";
+const HEADER: &str = "epoch,lr,loss_d,loss_gan,loss_fm,loss_l1,val_ssim,val_psnr,band,ns_ssim,ns_psnr,seconds,samples_per_second,whole_ssim,whole_psnr,loss_ssim";
 
 impl Log {
     /// Opens `path`, appending when resuming.
     pub fn open(path: &Path, append: bool) -> Result<Self> {
-        let fresh = !append || !path.is_file();
-        let mut file = std::fs::OpenOptions::new().create(true).append(!fresh).write(true).truncate(fresh).open(path).with_context(|| format!("{}: cannot write", path.display()))?;
-        if fresh {
+        let cannot = || format!("{}: cannot write", path.display());
+        let existing = if append && path.is_file() { std::fs::read_to_string(path).with_context(cannot)? } else { String::new() };
+        let header = existing.lines().next().filter(|h| !h.is_empty());
+        let columns = header.unwrap_or(HEADER).split(',').map(str::to_owned).collect();
+        let mut file = std::fs::OpenOptions::new().create(true).append(header.is_some()).write(true).truncate(header.is_none()).open(path).with_context(cannot)?;
+        if header.is_none() {
             writeln!(file, "{HEADER}")?;
         }
-        Ok(Log { file })
+        Ok(Log { file, columns })
     }
 
-    /// Appends a row.
+    /// Appends a row (a column the row does not have is left empty).
     pub fn row(&mut self, r: &Row) -> Result<()> {
         let v = serde_json::to_value(r)?;
-        let line: Vec<String> = HEADER.split(',').map(|k| v[k].to_string()).collect();
+        let line: Vec<String> = self.columns.iter().map(|k| v.get(k).map_or(String::new(), |x| x.to_string())).collect();
         writeln!(self.file, "{}", line.join(","))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(epoch: usize) -> Row {
+        let z = 0.0;
+        Row { epoch, lr: z, loss_d: z, loss_gan: z, loss_fm: z, loss_l1: 0.5, loss_ssim: 0.25, val_ssim: z, val_psnr: z, band: 4, ns_ssim: z, ns_psnr: z, seconds: z, samples_per_second: z, whole_ssim: z, whole_psnr: z }
+    }
+
+    #[test]
+    fn a_resumed_log_keeps_its_own_columns() {
+        let path = std::env::temp_dir().join(format!("cloth2tex-log-{}.csv", std::process::id()));
+        let mut log = Log::open(&path, false).unwrap();
+        log.row(&row(1)).unwrap();
+        drop(log);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().next(), Some(HEADER));
+        assert!(text.lines().nth(1).unwrap().ends_with(",0.25"), "loss_ssim is the last column: {text}");
+        // A log begun before `loss_ssim` existed: appended rows follow its header.
+        std::fs::write(&path, "epoch,loss_l1,band\n1,0.5,4\n").unwrap();
+        Log::open(&path, true).unwrap().row(&row(2)).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "epoch,loss_l1,band\n1,0.5,4\n2,0.5,4\n");
+        std::fs::remove_file(&path).unwrap();
     }
 }

@@ -35,12 +35,7 @@ pub fn write(mesh: &Mesh, dir: &Path, stem: &str, texture: Option<&str>) -> Resu
 /// Reads an OBJ (all its objects merged, polygons triangulated). It must
 /// have faces and texture coordinates.
 pub fn read(path: &Path) -> Result<Mesh, Error> {
-    if path.is_dir() {
-        return Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a folder, not an OBJ file")));
-    }
-    if !path.is_file() {
-        return Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")));
-    }
+    super::require_file(path, "an OBJ file").map_err(|e| Error::io(path, e))?;
     let opts = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
     let (models, _) = tobj::load_obj(path, &opts).map_err(|e| Error::format(path, format!("not a valid OBJ ({e})")))?;
     let mut mesh = Mesh::default();
