@@ -63,8 +63,8 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     assert!(stdout.contains("5 training and 1 validation samples"), "a tenth held out: {stdout}");
     let rows = log_rows(&run);
     assert_eq!(rows.len(), 3, "header and one row per epoch: {rows:?}");
-    assert!(rows[0].starts_with("epoch,lr,loss_d") && rows[0].ends_with("whole_ssim,whole_psnr"), "{}", rows[0]);
-    let whole: f64 = rows[1].rsplit(',').nth(1).unwrap().parse().unwrap();
+    assert!(rows[0].starts_with("epoch,lr,loss_d") && rows[0].ends_with("whole_ssim,whole_psnr,loss_ssim"), "{}", rows[0]);
+    let whole: f64 = rows[1].rsplit(',').nth(2).unwrap().parse().unwrap();
     assert!((0.0..=1.0).contains(&whole), "the whole-texture blend's SSIM every epoch: {}", rows[1]);
     let second: Vec<&str> = rows[2].split(',').collect();
     assert_eq!(second[1].parse::<f64>().unwrap(), 1e-4, "linear decay over the last two epochs: half the rate in the last");
@@ -106,13 +106,17 @@ fn tiny_run_writes_model_log_grids_and_resumes() {
     let grid = image::open(small.join("samples/epoch_001.png")).unwrap();
     assert_eq!(grid.width(), 3 * 16 + 16, "the grid shows 16-texel samples (coarse | completed | truth)");
 
-    // L1 alone runs no discriminator; --no-normals makes a six-channel generator.
+    assert_eq!(rows[1].rsplit(',').next(), Some("0.0"), "no SSIM term without --ssim: {}", rows[1]);
+
+    // L1 and SSIM alone run no discriminator; --no-normals makes a six-channel generator.
     let plain = root.join("plain");
-    let out = train(&root.join("data"), &plain, &["--epochs", "1", "--decay-epochs", "1", "--adversarial", "0", "--no-normals"]);
+    let out = train(&root.join("data"), &plain, &["--epochs", "1", "--decay-epochs", "1", "--adversarial", "0", "--ssim", "1", "--no-normals"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let row = cols(&log_rows(&plain)[1]);
     assert_eq!((row[2].as_str(), row[3].as_str(), row[4].as_str()), ("0.0", "0.0", "0.0"), "no adversarial terms: {row:?}");
     assert!(row[5].parse::<f64>().unwrap() > 0.0, "an L1 term: {row:?}");
+    let ssim_term: f64 = log_rows(&plain)[1].rsplit(',').next().unwrap().parse().unwrap();
+    assert!(ssim_term > 0.0 && ssim_term <= 2.0, "one minus the training SSIM, logged: {ssim_term}");
     let meta = String::from_utf8_lossy(&std::fs::read(plain.join("model.safetensors")).unwrap()).to_string();
     assert!(meta.contains("\\\"normals\\\":false") && String::from_utf8_lossy(&std::fs::read(small.join("model.safetensors")).unwrap()).contains("\\\"normals\\\":true"), "{meta:.300}");
     std::fs::remove_dir_all(&root).ok();
