@@ -14,6 +14,7 @@ use crate::Error;
 /// file and the landmark.
 pub fn read_labelme(path: &Path, w: u32, h: u32, warn: &mut dyn FnMut(String)) -> Result<BTreeMap<String, Vec2>, Error> {
     let bad = |m: String| Error::format(path, m);
+    crate::io::require_file(path, "a landmarks file").map_err(|e| bad(e.to_string()))?;
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read ({e})")))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("not JSON ({e})")))?;
     let shapes = json.get("shapes").and_then(|s| s.as_array()).ok_or_else(|| bad("no `shapes` array (labelme format)".into()))?;

@@ -145,6 +145,10 @@ fn landmarks_round_trip_through_labelme_and_bad_ones_are_named() {
     let mut seen = Vec::new();
     assert!(read_labelme(&lm, 40, 30, &mut |m| seen.push(m)).unwrap().is_empty());
     assert!(seen[0].contains("unknown landmark label `elbowish`"));
+    let folder = read_labelme(lm.parent().unwrap(), 40, 30, &mut |_| {}).unwrap_err().to_string();
+    assert!(folder.contains("labelme") && folder.contains("is a folder, not a landmarks file"), "{folder}");
+    let missing = read_labelme(&lm.with_file_name("nope.json"), 40, 30, &mut |_| {}).unwrap_err().to_string();
+    assert!(missing.contains("nope.json") && missing.contains("no such file"), "{missing}");
 }
 
 #[test]
