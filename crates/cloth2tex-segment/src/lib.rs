@@ -179,25 +179,32 @@ fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<
             // clear of soft shadows at the border's own tolerance (a garment
             // lighter than its ground keeps itself there), clear of halos.
             let area = |m: &[bool]| m.iter().filter(|&&b| b).count() as f32;
-            let clear_of_shadows = |m: &[bool], fuller: &[bool]| area(m) >= SHADOW_KEEP_SHARE * area(fuller) && shadow_like(m, fuller, w, h);
+            let clear_of_shadows = |m: &[bool], fuller: &[bool], r: &Removal| area(m) >= SHADOW_KEEP_SHARE * area(fuller) && r.along_outline && !r.holds_garment;
             let low_background = bg.matches_all(raw);
             let low = segment(image, &low_background, None, opts)?;
+            let low_shadows = bg.shadows(raw, &low_background);
             // (Where crossing shadows changes nothing, the mask is `low`'s.)
-            let low_shadowless = segment(image, &low_background, Some(&bg.shadows(raw, &low_background)), opts)
-                .ok()
-                .filter(|m| !alike(m, &low));
-            let low_shadow_kept = low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low));
+            let low_shadowless = segment(image, &low_background, Some(&low_shadows), opts).ok().filter(|m| !alike(m, &low));
             let high = bg.with_tolerance(bg.tolerance.max(SHADOW_TOLERANCE));
             let high_background = high.matches_all(raw);
+            let high_shadows = high.shadows(raw, &high_background);
             let halo = segment(image, &high_background, None, opts).ok();
-            let shadowless = segment(image, &high_background, Some(&high.shadows(raw, &high_background)), opts).ok();
+            let shadowless = segment(image, &high_background, Some(&high_shadows), opts).ok();
             let halo_kept = halo.as_ref().is_some_and(|m| area(m) >= KEEP_SHARE * area(&low));
+            let high_fuller = if halo_kept { halo.as_ref().unwrap() } else { &low };
+            let high_removal = shadowless.as_ref().map(|m| removal(m, high_fuller, w, h, |i| !high_background[i] && !high_shadows[i]));
+            // Where tolerance 20 keeps the garment and what it took for
+            // shadow holds garment, the photo's light fabric passes for
+            // shadow: no mask that crosses shadows is preferred. (Where it
+            // does not keep it, a garment lighter than its ground, crossing
+            // at the border's tolerance is what keeps it whole.)
+            let garment_taken = halo_kept && high_removal.as_ref().is_some_and(|r| r.holds_garment);
+            let low_shadow_kept = !garment_taken
+                && low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low, &removal(m, &low, w, h, |i| !low_background[i] && !low_shadows[i])));
             // Where the shadows found at the border's tolerance are kept, the
             // higher tolerance may take only a little more than they do.
             let least = KEEP_SHARE * area(if low_shadow_kept { low_shadowless.as_ref().unwrap() } else { &low });
-            let shadow_kept = shadowless
-                .as_ref()
-                .is_some_and(|m| clear_of_shadows(m, if halo_kept { halo.as_ref().unwrap() } else { &low }) && area(m) >= least);
+            let shadow_kept = shadowless.as_ref().zip(high_removal.as_ref()).is_some_and(|(m, r)| clear_of_shadows(m, high_fuller, r) && area(m) >= least);
             let mut found = [
                 (shadow_kept, shadowless.map(|m| (m, method(high.tolerance, true)))),
                 (low_shadow_kept, low_shadowless.map(|m| (m, method(bg.tolerance, true)))),
@@ -259,15 +266,36 @@ fn inside_panel(image: &RgbImage, opts: &SegmentOptions, depth: u32, (x0, y0, x1
 /// beyond the garment's outline.
 const SHADOW_REACH: f32 = 0.1;
 
-/// Whether what `kept` leaves out of `fuller` lies along `kept`'s outline,
-/// as a shadow beside a garment does (within [`SHADOW_REACH`]), rather than
-/// being a broad part of a light garment that the shadow test took.
-fn shadow_like(kept: &[bool], fuller: &[bool], w: u32, h: u32) -> bool {
+/// Most of what the shadow pass removed that may be neither ground nor
+/// shadow, past [`HALO`] pixels from the kept garment. A soft shadow on a
+/// plain ground holds nothing else; a light part of a garment that the
+/// pass took for shadow holds its print, seams and folds, which the flood
+/// went around.
+const MAX_SOLID: f32 = 0.1;
+
+/// Width of the band beside the kept garment where its edge's halo lies.
+const HALO: u32 = 3;
+
+/// What the shadow pass removed from a mask.
+struct Removal {
+    /// It lies along the kept mask's outline, as a shadow beside a garment
+    /// does (all but 5% within [`SHADOW_REACH`]), rather than being a broad
+    /// part of a light garment that the shadow test took.
+    along_outline: bool,
+    /// More than [`MAX_SOLID`] of it is neither ground nor shadow.
+    holds_garment: bool,
+}
+
+/// What `kept` leaves out of `fuller`, given which pixels are `solid`
+/// (neither ground nor shadow).
+fn removal(kept: &[bool], fuller: &[bool], w: u32, h: u32, solid: impl Fn(usize) -> bool) -> Removal {
     let reach = (SHADOW_REACH * w.max(h) as f32).ceil() as u32;
-    let near = morphology::dilate(kept, w, h, reach);
-    let removed = kept.iter().zip(fuller).filter(|(k, f)| **f && !**k).count();
-    let far = kept.iter().zip(fuller).zip(&near).filter(|((k, f), n)| **f && !**k && !**n).count();
-    far as f32 <= 0.05 * removed.max(1) as f32
+    let dist = morphology::distance_within(kept, w, h, reach);
+    let removed: Vec<usize> = (0..kept.len()).filter(|&i| fuller[i] && !kept[i]).collect();
+    let far = removed.iter().filter(|&&i| dist[i] == u32::MAX).count();
+    let held = removed.iter().filter(|&&i| dist[i] > HALO && solid(i)).count();
+    let n = removed.len().max(1) as f32;
+    Removal { along_outline: far as f32 <= 0.05 * n, holds_garment: held as f32 > MAX_SOLID * n }
 }
 
 /// How far inside a panel's box its edges are measured and its inner ground
@@ -415,6 +443,36 @@ mod tests {
         assert!(first.method.shadows_crossed && first.method.tolerance < SHADOW_TOLERANCE, "{:?}", first.method);
         // The shadow's pixels next to the blob are not smooth and stay (a
         // one-pixel rim); the mask with the whole shadow scores 0.62.
+        let iou = iou(&first.mask, &truth);
+        assert!(iou > 0.95, "IoU {iou}");
+    }
+
+    #[test]
+    fn a_light_printed_part_of_a_garment_is_not_taken_for_a_shadow() {
+        // A beige body on white with a cream side panel 16 pixels wide along
+        // its left, which fades into the ground over 6 pixels (as a photo's
+        // soft edge does) and carries black dots. The cream is a plain
+        // darkening of the white within the shadow test's tint, and the
+        // panel lies within reach of the body's outline; its dots are
+        // neither ground nor shadow, so crossing it as a shadow is refused.
+        let (w, h) = (200u32, 160u32);
+        let img = RgbImage::from_fn(w, h, |x, y| {
+            let inside = (30..140).contains(&y);
+            let dot = (x + 4) % 8 < 4 && (y + 4) % 8 < 4 && x > 46;
+            match x {
+                60..=139 if inside => Rgb([215, 205, 190]),
+                44..=59 if inside && dot => Rgb([30, 30, 30]),
+                44..=59 if inside => Rgb([245, 238, 230]),
+                38..=43 if inside => {
+                    let t = (x - 37) as f32 / 7.0;
+                    Rgb([245.0, 238.0, 230.0].map(|c: f32| (255.0 + t * (c - 255.0)).round() as u8))
+                }
+                _ => Rgb([255, 255, 255]),
+            }
+        });
+        let truth: Vec<bool> = (0..w * h).map(|i| (44..140).contains(&(i % w)) && (30..140).contains(&(i / w))).collect();
+        let first = &garment_candidates(&img, &SegmentOptions::default()).unwrap()[0];
+        assert!(!first.method.shadows_crossed, "{}", first.method);
         let iou = iou(&first.mask, &truth);
         assert!(iou > 0.95, "IoU {iou}");
     }

@@ -34,6 +34,32 @@ pub fn open(mask: &[bool], w: u32, h: u32, r: u32) -> Vec<bool> {
     dilate(&erode(mask, w, h, r), w, h, r)
 }
 
+/// Per pixel, the Chebyshev distance to the nearest set pixel of `mask`,
+/// where it is at most `limit`; `u32::MAX` beyond (and everywhere for an
+/// empty mask). A breadth-first search over the 8 neighbours.
+pub fn distance_within(mask: &[bool], w: u32, h: u32, limit: u32) -> Vec<u32> {
+    let mut dist: Vec<u32> = mask.iter().map(|&m| if m { 0 } else { u32::MAX }).collect();
+    let mut front: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
+    for d in 1..=limit {
+        let mut next = Vec::new();
+        for i in front {
+            let (x, y) = ((i as u32 % w) as i64, (i as u32 / w) as i64);
+            for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
+                let (xx, yy) = (x + dx, y + dy);
+                if (0..w as i64).contains(&xx) && (0..h as i64).contains(&yy) {
+                    let j = (yy * w as i64 + xx) as usize;
+                    if dist[j] == u32::MAX {
+                        dist[j] = d;
+                        next.push(j);
+                    }
+                }
+            }
+        }
+        front = next;
+    }
+    dist
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,5 +75,19 @@ mod tests {
         assert!(o[(4 * w + 3) as usize], "block stays");
         assert!(!o[(4 * w + 9) as usize], "one-pixel line goes");
         assert_eq!(o.iter().filter(|&&b| b).count(), 35);
+    }
+
+    #[test]
+    fn distances_agree_with_dilation() {
+        // A pixel is within r of the mask exactly where the dilation by r holds.
+        let (w, h) = (17u32, 11u32);
+        let mask: Vec<bool> = (0..w * h).map(|i| matches!((i % w, i / w), (3, 4) | (12, 2) | (13, 9))).collect();
+        let dist = distance_within(&mask, w, h, 4);
+        for r in 0..=4 {
+            let grown = dilate(&mask, w, h, r);
+            assert!(dist.iter().zip(&grown).all(|(&d, &g)| (d <= r) == g), "radius {r}");
+        }
+        assert_eq!(dist[(9 * w + 8) as usize], u32::MAX, "5 from the nearest pixel, past the limit");
+        assert_eq!(dist[(6 * w + 6) as usize], 3);
     }
 }
