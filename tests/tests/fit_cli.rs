@@ -129,6 +129,8 @@ fn out_of_range_conflicting_or_misspelt_options_are_refused() {
     refused(&["render", "--template", "tshirt", "--texture", "t.png", "--blendshape", "sleeve_lower=NaN", "--out", o], &["--blendshape", "-1..=1"]);
     refused(&["batch", "m.csv", "--out", o, "--jobs", "0"], &["--jobs", "1..=256"]);
     refused(&["bench", "raster", "--runs", "0"], &["--runs", "1..=1000"]);
+    refused(&["bench", "auto", "--catalog", o, "--jpeg", "0"], &["--jpeg", "1..=100"]);
+    assert_fails_with(&run(&["bench", "fit", "--catalog", o, "--shrink", "2"]), &["--shrink is 2", "0.2..=1"]);
     // Conflicting or misspelt inputs.
     let (obj, lm) = (dir.join("mine.obj"), dir.join("mine.json"));
     let (obj, lm) = (obj.to_str().unwrap(), lm.to_str().unwrap());

@@ -291,7 +291,7 @@ fn draw_text(img: &mut RgbImage, rng: &mut Rng, x: u32, y: u32, cell: u32, chars
 }
 
 /// `img` encoded as JPEG at `quality` and decoded again.
-fn jpeg_round_trip(img: &RgbImage, quality: u8) -> RgbImage {
+pub fn jpeg_round_trip(img: &RgbImage, quality: u8) -> RgbImage {
     let mut bytes = Vec::new();
     image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality).encode_image(img).expect("JPEG encoding into memory");
     image::load_from_memory(&bytes).expect("our own JPEG decodes").to_rgb8()

@@ -19,7 +19,7 @@ use cloth2tex_raster::{render, Material, RenderOptions, Shading};
 use image::{imageops, Rgba, RgbaImage};
 use serde::Serialize;
 
-use super::fit::{catalog_pairs, side};
+use super::fit::{catalog_pairs, side, Distortion};
 use crate::lettering;
 
 /// Re-render PSNR of one pair under each method.
@@ -87,7 +87,7 @@ pub fn run(root: &Path, model: &Pix2PixHd, out: &Path, mut each: impl FnMut(&Pai
     for (category, dir) in catalog_pairs(root)? {
         let spec = library::spec(&category)?;
         let template = Template::builtin(&spec.name, &BuildOptions::default())?;
-        let [(front, front_mask, ..), (back, back_mask, ..)] = [side(&dir, "front", false, 0.0)?, side(&dir, "back", false, 0.0)?];
+        let [(front, front_mask, ..), (back, back_mask, ..)] = [side(&dir, "front", false, &Distortion::default(), true)?, side(&dir, "back", false, &Distortion::default(), false)?];
         let fit = fitter.fit(&template, &front, &back, &mut |_| {})?;
         let coarse = &fit.texture;
         let panels = cloth2tex::panels(coarse);

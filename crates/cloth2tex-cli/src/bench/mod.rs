@@ -143,6 +143,14 @@ pub struct CatalogArgs {
     /// Fit leaning photos as they are (no levelling).
     #[arg(long)]
     keep_tilt: bool,
+    /// Scale each pair's photos, masks and landmarks by this factor first
+    /// (0.2-1; after any turn): small shop photos.
+    #[arg(long, default_value_t = 1.0)]
+    shrink: f32,
+    /// Re-encode each pair's photos as JPEG at this quality first (after
+    /// any turn and scaling): compressed shop photos.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=100))]
+    jpeg: Option<u8>,
     /// Also write each fit's outputs under this folder.
     #[arg(long)]
     out: Option<std::path::PathBuf>,
@@ -302,9 +310,13 @@ fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
     if !(-cloth2tex_fit::MAX_TILT..=cloth2tex_fit::MAX_TILT).contains(&args.tilt) {
         anyhow::bail!("--tilt is {}: it must lie within {} degrees either way", args.tilt, cloth2tex_fit::MAX_TILT);
     }
+    if !(0.2..=1.0).contains(&args.shrink) {
+        anyhow::bail!("--shrink is {}: it must lie within 0.2..=1", args.shrink);
+    }
     let config =
         cloth2tex_fit::FitConfig { steps: args.steps, work_size: args.work_size, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
-    let rows = fit::run(&args.catalog, &config, auto, args.tilt, args.out.as_deref(), |r| {
+    let distortion = fit::Distortion { tilt: args.tilt, shrink: args.shrink, jpeg: args.jpeg };
+    let rows = fit::run(&args.catalog, &config, auto, &distortion, args.out.as_deref(), |r| {
         if json {
             return;
         }
@@ -360,6 +372,6 @@ fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
 /// Fits every pair of a catalog folder with its masks and landmarks (the
 /// default configuration) and returns the figures per pair as JSON.
 pub fn real_pairs(root: &std::path::Path) -> Result<serde_json::Value> {
-    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, 0.0, None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
+    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, &fit::Distortion::default(), None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
     Ok(serde_json::to_value(rows)?)
 }
