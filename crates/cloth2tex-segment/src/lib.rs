@@ -192,7 +192,7 @@ fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<
             let shadowless = segment(image, &high_background, Some(&high_shadows), opts).ok();
             let halo_kept = halo.as_ref().is_some_and(|m| area(m) >= KEEP_SHARE * area(&low));
             let high_fuller = if halo_kept { halo.as_ref().unwrap() } else { &low };
-            let high_removal = shadowless.as_ref().map(|m| removal(m, high_fuller, w, h, |i| !high_background[i] && !high_shadows[i]));
+            let high_removal = shadowless.as_ref().map(|m| removal(m, high_fuller, w, h, &high_background, &high_shadows));
             // Where tolerance 20 keeps the garment and what it took for
             // shadow holds garment, the photo's light fabric passes for
             // shadow: no mask that crosses shadows is preferred. (Where it
@@ -200,7 +200,7 @@ fn candidates_in(image: &RgbImage, opts: &SegmentOptions, depth: u32) -> Result<
             // at the border's tolerance is what keeps it whole.)
             let garment_taken = halo_kept && high_removal.as_ref().is_some_and(|r| r.holds_garment);
             let low_shadow_kept = !garment_taken
-                && low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low, &removal(m, &low, w, h, |i| !low_background[i] && !low_shadows[i])));
+                && low_shadowless.as_ref().is_some_and(|m| clear_of_shadows(m, &low, &removal(m, &low, w, h, &low_background, &low_shadows)));
             // Where the shadows found at the border's tolerance are kept, the
             // higher tolerance may take only a little more than they do.
             let least = KEEP_SHARE * area(if low_shadow_kept { low_shadowless.as_ref().unwrap() } else { &low });
@@ -286,14 +286,14 @@ struct Removal {
     holds_garment: bool,
 }
 
-/// What `kept` leaves out of `fuller`, given which pixels are `solid`
-/// (neither ground nor shadow).
-fn removal(kept: &[bool], fuller: &[bool], w: u32, h: u32, solid: impl Fn(usize) -> bool) -> Removal {
+/// What `kept` leaves out of `fuller`, given which pixels look like the
+/// `ground` and which like its `shadow` (the rest is solid).
+fn removal(kept: &[bool], fuller: &[bool], w: u32, h: u32, ground: &[bool], shadow: &[bool]) -> Removal {
     let reach = (SHADOW_REACH * w.max(h) as f32).ceil() as u32;
     let dist = morphology::distance_within(kept, w, h, reach);
     let removed: Vec<usize> = (0..kept.len()).filter(|&i| fuller[i] && !kept[i]).collect();
     let far = removed.iter().filter(|&&i| dist[i] == u32::MAX).count();
-    let held = removed.iter().filter(|&&i| dist[i] > HALO && solid(i)).count();
+    let held = removed.iter().filter(|&&i| dist[i] > HALO && !ground[i] && !shadow[i]).count();
     let n = removed.len().max(1) as f32;
     Removal { along_outline: far as f32 <= 0.05 * n, holds_garment: held as f32 > MAX_SOLID * n }
 }
