@@ -1,4 +1,15 @@
-//! Binary morphology with square structuring elements (separable).
+//! Binary morphology with square structuring elements (separable), and
+//! mask images scaled so that they stay binary.
+
+use image::imageops::{self, FilterType};
+use image::{GrayImage, Luma};
+
+/// A mask image (set > 127) scaled to `w` x `h`: resampled bilinearly and
+/// thresholded at half again, so it holds only 0 and 255.
+pub fn resized(mask: &GrayImage, w: u32, h: u32) -> GrayImage {
+    let scaled = imageops::resize(mask, w, h, FilterType::Triangle);
+    GrayImage::from_fn(w, h, |x, y| Luma([if scaled.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
+}
 
 /// Pixels within `r` (Chebyshev distance) of a set pixel along one axis.
 fn spread(mask: &[bool], w: u32, h: u32, r: u32, horizontal: bool, grow: bool) -> Vec<bool> {

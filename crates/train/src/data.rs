@@ -61,11 +61,7 @@ fn at_most(images: Sample, side: Option<u32>) -> Sample {
     let (nw, nh) = ((w * side / w.max(h)).max(1), (h * side / w.max(h)).max(1));
     let colour = |i: &RgbaImage| imageops::resize(i, nw, nh, FilterType::Triangle);
     let normals = imageops::resize(&images.normals, nw, nh, FilterType::Triangle);
-    let mask = |m: &GrayImage| {
-        let mut m = imageops::resize(m, nw, nh, FilterType::Triangle);
-        m.pixels_mut().for_each(|p| p[0] = if p[0] > 127 { 255 } else { 0 });
-        m
-    };
+    let mask = |m: &GrayImage| cloth2tex_segment::morphology::resized(m, nw, nh);
     Sample { fine: colour(&images.fine), coarse: colour(&images.coarse), observed: mask(&images.observed), panels: mask(&images.panels), normals }
 }
 

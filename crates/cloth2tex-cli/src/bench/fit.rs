@@ -15,7 +15,7 @@ use cloth2tex_metrics::{mask_iou, psnr_masked, ssim_masked};
 use cloth2tex_mesh::{library, BuildOptions, Template};
 use glam::Vec2;
 use image::imageops::{self, FilterType};
-use image::{GrayImage, Luma};
+use image::GrayImage;
 use serde::Serialize;
 
 
@@ -101,8 +101,7 @@ impl Distortion {
             let (w, h) = truth.image.dimensions();
             let (sw, sh) = (((w as f32 * self.shrink).round() as u32).max(1), ((h as f32 * self.shrink).round() as u32).max(1));
             truth.image = imageops::resize(&truth.image, sw, sh, FilterType::Triangle);
-            let mask = imageops::resize(&truth.mask, sw, sh, FilterType::Triangle);
-            truth.mask = GrayImage::from_fn(sw, sh, |x, y| Luma([if mask.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]));
+            truth.mask = cloth2tex_segment::morphology::resized(&truth.mask, sw, sh);
             let scale = Vec2::new(sw as f32 / w as f32, sh as f32 / h as f32);
             truth.landmarks.values_mut().for_each(|p| *p *= scale);
         }
@@ -196,6 +195,7 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::Luma;
 
     /// A 200 x 160 photo of a dark 80 x 60 rectangle at (40, 50) on white,
     /// its mask, and a landmark at the rectangle's top-left corner.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use burn::prelude::*;
 use burn::store::{ModuleSnapshot, SafetensorsStore};
 use image::imageops::{self, FilterType};
-use image::{GrayImage, Luma, Rgb, Rgb32FImage, RgbImage, RgbaImage};
+use image::{GrayImage, Rgb, Rgb32FImage, RgbImage, RgbaImage};
 
 use super::features::{to_image, NetworkInput};
 use super::generator::{Generator, GeneratorConfig};
@@ -144,7 +144,7 @@ impl Pix2PixHd {
         // Only the full-size pre-fill is needed here, not a full-size network input.
         let prefilled = diffuse(coarse.texture, coarse.observed, coarse.panels);
         let (sw, sh) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
-        let shrink = |m: &GrayImage| threshold(&imageops::resize(m, sw, sh, FilterType::Triangle));
+        let shrink = |m: &GrayImage| cloth2tex_segment::morphology::resized(m, sw, sh);
         let (small_panels, small_observed) = (shrink(coarse.panels), shrink(coarse.observed));
         let small_texture = imageops::resize(&prefilled, sw, sh, FilterType::Triangle);
         let small_normals = if self.config.normals { imageops::resize(coarse.normals, sw, sh, FilterType::Triangle) } else { RgbImage::new(0, 0) };
@@ -196,9 +196,4 @@ impl Pix2PixHd {
         let out = self.predict(coarse);
         apply(coarse.texture, &out, coarse.observed, coarse.panels, self.band)
     }
-}
-
-/// A resized mask back to 0 / 255.
-fn threshold(m: &GrayImage) -> GrayImage {
-    GrayImage::from_fn(m.width(), m.height(), |x, y| Luma([if m.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]))
 }
