@@ -187,13 +187,52 @@ fn render_writes_a_catalog_style_pair() {
 }
 
 #[test]
-fn fit_help_lists_the_choices_and_ends_with_two_examples() {
+fn fit_help_lists_the_choices_and_ends_with_examples() {
     let help = run(&["fit", "--help"]);
     assert!(help.status.success());
     let text = String::from_utf8_lossy(&help.stdout);
     for choice in ["pix2pixhd", "ns", "none", "regional", "adam", "uniform", "bake", "optimize"] {
         assert!(text.contains(choice), "`{choice}` missing from fit --help");
     }
-    let last: Vec<&str> = text.trim_end().lines().rev().take(2).collect();
+    let last: Vec<&str> = text.trim_end().lines().rev().take(3).collect();
     assert!(last.iter().all(|l| l.trim_start().starts_with("cloth2tex fit ")), "{last:?}");
+}
+
+#[test]
+fn a_side_by_side_image_is_cut_in_two_and_fitted() {
+    let dir = tmp("pair");
+    let rendered = common::rendered_pair(&dir, "tshirt", 256);
+    // Front and back on one white ground, as a listing shows them (no alpha: segmented).
+    let side = |name: &str| image::open(rendered.join(name)).unwrap().to_rgba8();
+    let (front, back) = (side("front.png"), side("back.png"));
+    let mut both = image::RgbImage::from_pixel(512, 256, image::Rgb([255; 3]));
+    for (photo, x0) in [(&front, 0), (&back, 256)] {
+        for (x, y, p) in photo.enumerate_pixels() {
+            let a = p[3] as f32 / 255.0;
+            both.put_pixel(x0 + x, y, image::Rgb(std::array::from_fn(|c| (p[c] as f32 * a + 255.0 * (1.0 - a)).round() as u8)));
+        }
+    }
+    let joined = dir.join("both.png");
+    both.save(&joined).unwrap();
+    let out_dir = dir.join("out");
+    let o = out_dir.to_str().unwrap();
+    let fit = run(&["fit", "--pair", joined.to_str().unwrap(), "--category", "tshirt", "--out", o, "--steps", "40", "--inpaint", "none", "--quiet"]);
+    assert!(fit.status.success(), "{}", String::from_utf8_lossy(&fit.stderr));
+    let r = report(&out_dir);
+    let cut = r["warnings"][0].as_str().unwrap();
+    assert!(cut.contains("side by side, cut at column") && cut.contains("the front is the left one"), "{cut}");
+    // Each photo is its half, cropped around its garment.
+    let photo = image::open(out_dir.join("front_photo.jpg")).unwrap();
+    assert!(photo.width() < 256 && photo.height() <= 256, "{:?}", (photo.width(), photo.height()));
+    // Measured 0.97 / 0.97 with 40 steps.
+    assert!(r["iou"][0].as_f64().unwrap() > 0.93 && r["iou"][1].as_f64().unwrap() > 0.93, "{}", r["iou"]);
+    // One garment alone is refused, with nothing written.
+    let single = dir.join("single.png");
+    front.save(&single).unwrap();
+    let refused = dir.join("refused");
+    assert_fails_with(
+        &run(&["fit", "--pair", single.to_str().unwrap(), "--category", "tshirt", "--out", refused.to_str().unwrap(), "--quiet"]),
+        &["single.png", "one garment found, not two side by side"],
+    );
+    assert!(!refused.exists(), "a refused pair leaves no output folder");
 }

@@ -19,14 +19,23 @@ use crate::page_args::PageArgs;
 #[derive(Args)]
 #[command(after_help = "Examples:
   cloth2tex fit --example tshirt --out out/example
-  cloth2tex fit --front front.jpg --back back.jpg --category tshirt --out out/tshirt")]
+  cloth2tex fit --front front.jpg --back back.jpg --category tshirt --out out/tshirt
+  cloth2tex fit --pair both.jpg --category tshirt --out out/tshirt")]
 pub struct FitArgs {
     /// Front photo (PNG, JPEG or WebP; RGBA alpha is used as the mask).
-    #[arg(long, required_unless_present = "example")]
+    #[arg(long, required_unless_present_any = ["example", "pair"])]
     front: Option<PathBuf>,
     /// Back photo.
-    #[arg(long, required_unless_present = "example")]
+    #[arg(long, required_unless_present_any = ["example", "pair"])]
     back: Option<PathBuf>,
+    /// One image with the front and the back side by side (front on the
+    /// left): cut in two where the garments part, each cropped around its
+    /// garment; masks come from alpha or segmentation, landmarks from the fit.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["front", "back", "front_mask", "back_mask", "front_landmarks", "back_landmarks", "example"])]
+    pair: Option<PathBuf>,
+    /// With --pair: the back is the left one.
+    #[arg(long, requires = "pair")]
+    back_left: bool,
     /// Garment category (see `templates list`).
     #[arg(long, required_unless_present_any = ["example", "template"])]
     category: Option<String>,
@@ -115,23 +124,32 @@ pub fn run(args: FitArgs) -> Result<()> {
     let start = Instant::now();
     let show = Show { bars: !args.quiet, warnings: true };
     let (name, garment) = staged(&args.out, |dir| -> Result<(String, Garment)> {
-        let (template, photos) = match &args.example {
+        // What reading the inputs said before the fit (a side-by-side cut).
+        let (template, photos, said) = match &args.example {
             Some(name) => {
                 let inputs = dir.join("inputs");
                 std::fs::create_dir_all(&inputs)?;
                 Scene::new(name, &[], Some(args.seed), 512)?.write_pair(&inputs, &pattern_texture(512, args.seed))?;
                 let p = |side: &str| Photo::open(inputs.join(format!("{side}.png"))).with_landmarks_file(inputs.join(format!("{side}_landmarks.json")));
-                (cloth2tex::builtin_template(name)?, [p("front"), p("back")])
+                (cloth2tex::builtin_template(name)?, [p("front"), p("back")], Vec::new())
+            }
+            None if args.pair.is_some() => {
+                let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
+                let mut said = Vec::new();
+                let photos = cloth2tex::photos_side_by_side(args.pair.as_deref().expect("given"), args.back_left, &mut |m| said.push(m))?;
+                said.iter().for_each(|m| eprintln!("warning: {m}"));
+                (template, photos, said)
             }
             None => {
                 let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
                 let need = |p: &Option<PathBuf>, what: &str| p.clone().ok_or_else(|| anyhow::anyhow!("no {what} photo given"));
                 let front = Photo::open(need(&args.front, "front")?).with_files(args.front_mask.as_deref(), args.front_landmarks.as_deref());
                 let back = Photo::open(need(&args.back, "back")?).with_files(args.back_mask.as_deref(), args.back_landmarks.as_deref());
-                (template, [front, back])
+                (template, [front, back], Vec::new())
             }
         };
         let mut garment = fit_with_progress(&template, &photos, &options, show)?;
+        garment.fit.report.warnings.splice(0..0, said);
         garment.page = args.page.page();
         garment.write_into(dir)?;
         Ok((template.name.clone(), garment))

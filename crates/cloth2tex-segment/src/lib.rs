@@ -6,11 +6,13 @@
 
 mod background;
 pub mod morphology;
+mod pair;
 mod regions;
 
 use image::{GrayImage, Luma, RgbImage};
 
 pub use background::{border_colour, median_colour, Background};
+pub use pair::{pair_cut, Pair, PairError, CROP_MARGIN, MIN_ROW_OVERLAP, MIN_SECOND_AREA};
 pub use regions::connected_regions;
 
 /// Why a photo cannot be segmented.

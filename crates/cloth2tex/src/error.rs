@@ -16,6 +16,9 @@ pub enum Error {
     /// The inpainting model could not be loaded.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// An input the crates below cannot tell is bad (the message names the file).
+    #[error("{0}")]
+    Input(String),
     /// An output could not be written (the message names the path).
     #[error("{0}")]
     Output(String),

@@ -30,6 +30,7 @@ mod overlay;
 mod page;
 mod photo;
 mod provenance;
+mod side_by_side;
 pub mod staging;
 mod turntable;
 
@@ -41,6 +42,7 @@ pub use garment::{panels, Garment, Inpainting};
 pub use page::Page;
 pub use options::{Inpaint, Options};
 pub use photo::Photo;
+pub use side_by_side::photos_side_by_side;
 
 /// The built-in template of a garment category (`tshirt`, `dress`, ...;
 /// [`categories`] lists them), built with the default options.

@@ -3,6 +3,7 @@
 pub mod fit;
 mod inpaint;
 mod inpaint_real;
+mod pair;
 mod raster;
 mod segment;
 mod synthetic;
@@ -49,6 +50,26 @@ pub enum BenchCommand {
         /// Score the masks only: no review (its automatic scaling takes about 3 s per pair).
         #[arg(long)]
         masks_only: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Join each catalog pair's front and back side by side into one image
+    /// (as it is, and on marketplace-style backgrounds), cut it in two as
+    /// `fit --pair` does, and score the cut and each half's automatic mask.
+    Pair {
+        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
+        #[arg(long)]
+        catalog: std::path::PathBuf,
+        /// Composites per pair (0-1000; the background kinds in turn).
+        #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
+        per_pair: usize,
+        /// Seed of the composites.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Keep each joined image, its cut drawn in red, under this folder.
+        #[arg(long)]
+        keep: Option<std::path::PathBuf>,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -251,6 +272,33 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                         s.pairs, s.mean_mask_iou, s.min_mask_iou, s.wrong, s.wrong_flagged, s.right_flagged, s.right, s.mean_seconds
                     );
                 }
+            }
+            Ok(())
+        }
+        BenchCommand::Pair { catalog, per_pair, seed, keep, json } => {
+            let rows = pair::run(&catalog, per_pair, seed, keep.as_deref(), |r| {
+                if !json {
+                    let cut = match &r.cut {
+                        Ok(c) => format!("cut at {c:>4}, {:>4} pixels misplaced, mask IoU {:.3} {:.3}", r.misplaced, r.mask_iou[0], r.mask_iou[1]),
+                        Err(e) => format!("refused: {e}"),
+                    };
+                    println!("{:<28} {:<26} {cut}  {:.2} s", r.pair, r.kind, r.seconds);
+                }
+            })?;
+            let right = rows.iter().filter(|r| r.cut.is_ok() && r.misplaced == 0).count();
+            let refused = rows.iter().filter(|r| r.cut.is_err()).count();
+            let cut: Vec<&pair::Row> = rows.iter().filter(|r| r.cut.is_ok()).collect();
+            let mean_iou = cut.iter().map(|r| (r.mask_iou[0] + r.mask_iou[1]) / 2.0).sum::<f32>() / cut.len().max(1) as f32;
+            let seconds = rows.iter().map(|r| r.seconds).sum::<f64>() / rows.len().max(1) as f64;
+            if json {
+                println!("{}", serde_json::json!({"rows": rows, "right": right, "refused": refused, "mean_mask_iou": mean_iou, "mean_seconds": seconds}));
+            } else {
+                println!(
+                    "{} images: {right} cut with every garment pixel on its side, {refused} refused, {} cut wrong; \
+                     halves' mask IoU {mean_iou:.3} (images cut); {seconds:.2} s per cut",
+                    rows.len(),
+                    rows.len() - right - refused
+                );
             }
             Ok(())
         }

@@ -40,13 +40,14 @@ pub struct Row {
 
 /// One side of a pair to segment: the photo, its true mask, its name.
 #[derive(Clone)]
-struct Photo {
-    image: RgbImage,
-    truth: GrayImage,
-    name: PathBuf,
+pub(crate) struct Photo {
+    pub(crate) image: RgbImage,
+    pub(crate) truth: GrayImage,
+    pub(crate) name: PathBuf,
 }
 
-fn truth(dir: &Path, side: &str) -> Result<Photo> {
+/// The `side` photo of the pair folder `dir` with its hand-made mask.
+pub(crate) fn truth(dir: &Path, side: &str) -> Result<Photo> {
     let name = dir.join(format!("{side}.jpg"));
     let view = View::load(&name, Some(&dir.join(format!("{side}_mask.png"))), None, &mut |_| {})?;
     Ok(Photo { image: view.image, truth: view.mask, name })

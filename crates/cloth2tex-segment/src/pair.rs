@@ -1,0 +1,224 @@
+//! One image that shows the front and the back side by side, as many
+//! listings do: where to cut it into two photos. The largest garment is
+//! found first, then the largest once it is painted over; the cut runs
+//! down the middle of the gap between them.
+
+use image::{GrayImage, RgbImage};
+
+use crate::{garment_mask, morphology, regions, SegmentOptions};
+
+/// Least area of the second garment, a share of the first's: anything
+/// smaller beside a garment is a tag, a logo or a swatch.
+pub const MIN_SECOND_AREA: f32 = 0.4;
+
+/// Least share of the shorter garment's height that the two must have in
+/// common: side by side, not one above the other.
+pub const MIN_ROW_OVERLAP: f32 = 0.5;
+
+/// How far (pixels) the first garment's mask is grown before it is
+/// painted over: its edge's halo goes with it.
+const ERASE_GROWTH: u32 = 4;
+
+/// Why an image could not be cut into a front and a back photo.
+#[derive(Debug, thiserror::Error)]
+pub enum PairError {
+    /// Fewer than two garments were found side by side.
+    #[error("one garment found, not two side by side: {0}; give the front and back as two photos")]
+    One(String),
+    /// The two garments' boxes overlap from left to right.
+    #[error("the two garments overlap from left to right (columns {0}-{1} and {2}-{3}): no straight cut parts them; crop them into two photos")]
+    Overlap(u32, u32, u32, u32),
+    /// The image could not be segmented at all.
+    #[error(transparent)]
+    Segment(#[from] crate::SegmentError),
+}
+
+/// A garment found in an image: its mask's area and box (exclusive ends).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Found {
+    area: usize,
+    x: (u32, u32),
+    y: (u32, u32),
+}
+
+impl Found {
+    /// The area and box of the row-major `mask`, `w` pixels wide.
+    fn of(mask: &[bool], w: u32) -> Option<Found> {
+        let (mut area, mut x, mut y) = (0, (u32::MAX, 0), (u32::MAX, 0));
+        for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+            let (px, py) = (i as u32 % w, i as u32 / w);
+            area += 1;
+            x = (x.0.min(px), x.1.max(px + 1));
+            y = (y.0.min(py), y.1.max(py + 1));
+        }
+        (area > 0).then_some(Found { area, x, y })
+    }
+
+    /// Whether most of this one's columns are `other`'s too.
+    fn lies_over(&self, other: &Found) -> bool {
+        let common = self.x.1.min(other.x.1).saturating_sub(self.x.0.max(other.x.0));
+        common as f32 > 0.5 * (self.x.1 - self.x.0).min(other.x.1 - other.x.0) as f32
+    }
+
+    /// The box grown by [`CROP_MARGIN`], within columns `x0..x1` and rows `0..h`.
+    fn grown(&self, x0: u32, x1: u32, h: u32) -> (u32, u32, u32, u32) {
+        let m = (CROP_MARGIN * (self.x.1 - self.x.0).max(self.y.1 - self.y.0) as f32).ceil() as u32;
+        (self.x.0.saturating_sub(m).max(x0), self.y.0.saturating_sub(m), (self.x.1 + m).min(x1), (self.y.1 + m).min(h))
+    }
+}
+
+/// Where a side-by-side image is cut, and what each photo keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Pair {
+    /// The cut: every column left of it belongs to the left photo.
+    pub cut: u32,
+    /// The left and the right photo (`x0, y0, x1, y1`, exclusive ends):
+    /// each garment's box grown by [`CROP_MARGIN`] within its side of the
+    /// cut, then both given the rows of both and the wider one's width
+    /// where their side has room. A frame or banner around both garments
+    /// mostly stays outside: a half cut through a frame would have it on
+    /// three sides only.
+    pub photos: [(u32, u32, u32, u32); 2],
+}
+
+/// Margin around each garment kept in its photo, a share of the
+/// garment's longer side.
+pub const CROP_MARGIN: f32 = 0.1;
+
+/// Most rounds of painting over what was found beside the first garment
+/// and lay over it instead (its soft shadow, its halo).
+const ROUNDS: usize = 3;
+
+/// Where `image`, showing two garments side by side, is cut into two
+/// photos. The garments are the two largest opaque regions of `alpha` (a
+/// cut-out's alpha channel, the image's size), or else segmented as
+/// [`garment_mask`] does: the first, then the first once the first is
+/// painted over with the ground beside it (again where what is found lies
+/// over the first: its shadow). A soft shadow that joins the two makes
+/// them one garment, and the image is refused.
+pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
+    let (w, h) = image.dimensions();
+    let bools = |m: &GrayImage| -> Vec<bool> { m.as_raw().iter().map(|&v| v > 127).collect() };
+    if let Some(a) = alpha {
+        let opaque = bools(a);
+        let first = regions::largest_component(&opaque, w, h).ok_or(crate::SegmentError::Empty)?;
+        let rest: Vec<bool> = opaque.iter().zip(&first).map(|(o, f)| *o && !f).collect();
+        let first = Found::of(&first, w).ok_or(crate::SegmentError::Empty)?;
+        return side_by_side(first, regions::largest_component(&rest, w, h).and_then(|m| Found::of(&m, w)), w, h);
+    }
+    let mask = bools(&garment_mask(image, opts)?);
+    let first = Found::of(&mask, w).ok_or(crate::SegmentError::Empty)?;
+    let (mut painted, mut over, mut second) = (image.clone(), mask, None);
+    for _ in 0..ROUNDS {
+        painted = painted_over(&painted, &morphology::dilate(&over, w, h, ERASE_GROWTH));
+        over = match garment_mask(&painted, opts) {
+            Ok(m) => bools(&m),
+            Err(crate::SegmentError::Empty) => break,
+            Err(e) => return Err(PairError::One(format!("beside it, {e}"))),
+        };
+        second = Found::of(&over, w);
+        if second.is_none_or(|s| !s.lies_over(&first)) {
+            break;
+        }
+    }
+    side_by_side(first, second, w, h)
+}
+
+/// The pair the `first` garment found and the `second` one beside it
+/// make in a `w` x `h` image, or why they are not one.
+fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<Pair, PairError> {
+    let second = second.ok_or_else(|| PairError::One("nothing beside it".into()))?;
+    if (second.area as f32) < MIN_SECOND_AREA * first.area as f32 {
+        let share = 100.0 * second.area as f32 / first.area as f32;
+        return Err(PairError::One(format!("the largest thing beside it has {share:.0}% of its area")));
+    }
+    let common = first.y.1.min(second.y.1).saturating_sub(first.y.0.max(second.y.0));
+    let shorter = (first.y.1 - first.y.0).min(second.y.1 - second.y.0);
+    if (common as f32) < MIN_ROW_OVERLAP * shorter as f32 {
+        return Err(PairError::One("the largest thing beside it lies above or below it".into()));
+    }
+    let (left, right) = if second.x.0 + second.x.1 >= first.x.0 + first.x.1 { (first, second) } else { (second, first) };
+    if left.x.1 > right.x.0 {
+        return Err(PairError::Overlap(left.x.0, left.x.1, right.x.0, right.x.1));
+    }
+    let cut = (left.x.1 + right.x.0) / 2;
+    let (l, r) = (left.grown(0, cut, h), right.grown(cut, w, h));
+    // One size for both where there is room: the rows of both, the wider's width.
+    let (y0, y1, wide) = (l.1.min(r.1), l.3.max(r.3), (l.2 - l.0).max(r.2 - r.0));
+    let widened = |(x0, x1): (u32, u32), lo: u32, hi: u32| {
+        let extra = wide - (x1 - x0);
+        let x0 = x0.saturating_sub(extra / 2).min(hi.saturating_sub(wide)).max(lo);
+        (x0, (x0 + wide).min(hi))
+    };
+    let ((lx0, lx1), (rx0, rx1)) = (widened((l.0, l.2), 0, cut), widened((r.0, r.2), cut, w));
+    Ok(Pair { cut, photos: [(lx0, y0, lx1, y1), (rx0, y0, rx1, y1)] })
+}
+
+/// `image` with the pixels of the row-major `mask` painted over, along
+/// each row, by a blend of the colours just left and right of each run
+/// (a vertical gradient, a frame's inner ground stay as they were).
+fn painted_over(image: &RgbImage, mask: &[bool]) -> RgbImage {
+    let (w, h) = image.dimensions();
+    let mut out = image.clone();
+    for y in 0..h {
+        let row = |x: u32| mask[(y * w + x) as usize];
+        let mut x = 0;
+        while x < w {
+            if !row(x) {
+                x += 1;
+                continue;
+            }
+            let start = x;
+            while x < w && row(x) {
+                x += 1;
+            }
+            let (l, r) = ((start > 0).then(|| *image.get_pixel(start - 1, y)), (x < w).then(|| *image.get_pixel(x, y)));
+            let Some((l, r)) = l.zip(r).or(l.map(|l| (l, l))).or(r.map(|r| (r, r))) else { continue };
+            for (k, px) in (start..x).enumerate() {
+                let t = (k + 1) as f32 / (x - start + 1) as f32;
+                out.put_pixel(px, y, image::Rgb(std::array::from_fn(|c| (l[c] as f32 + t * (r[c] as f32 - l[c] as f32)).round() as u8)));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Rgb;
+
+    /// A `w` x 100 white image with dark rectangles at the column ranges
+    /// given (rows 20-80).
+    fn blocks(w: u32, cols: &[(u32, u32)]) -> RgbImage {
+        RgbImage::from_fn(w, 100, |x, y| if (20..80).contains(&y) && cols.iter().any(|c| (c.0..c.1).contains(&x)) { Rgb([40, 40, 90]) } else { Rgb([255; 3]) })
+    }
+
+    #[test]
+    fn two_garments_side_by_side_are_cut_down_the_middle_of_the_gap() {
+        let opts = SegmentOptions::default();
+        assert_eq!(pair_cut(&blocks(240, &[(20, 100), (140, 220)]), None, &opts).unwrap(), Pair { cut: 120, photos: [(12, 12, 108, 88), (132, 12, 228, 88)] });
+        // The larger one on the right, the gap off-centre.
+        // Both photos get the wider one's width where their side has room.
+        let uneven = pair_cut(&blocks(300, &[(40, 110), (150, 280)]), None, &opts).unwrap();
+        assert_eq!(uneven, Pair { cut: 130, photos: [(0, 7, 130, 93), (137, 7, 293, 93)] });
+    }
+
+    #[test]
+    fn one_garment_a_small_tag_or_touching_garments_are_refused() {
+        let opts = SegmentOptions::default();
+        let one = pair_cut(&blocks(240, &[(60, 180)]), None, &opts).unwrap_err();
+        assert!(matches!(one, PairError::One(_)), "{one}");
+        let tag = pair_cut(&blocks(240, &[(20, 140), (180, 200)]), None, &opts).unwrap_err();
+        assert!(tag.to_string().contains("% of its area"), "{tag}");
+        // Touching: one garment as wide as both.
+        assert!(matches!(pair_cut(&blocks(240, &[(20, 120), (120, 220)]), None, &opts), Err(PairError::One(_))));
+    }
+
+    #[test]
+    fn a_cut_out_is_cut_by_its_alpha() {
+        let img = RgbImage::from_pixel(200, 100, Rgb([128; 3]));
+        let alpha = GrayImage::from_fn(200, 100, |x, y| image::Luma([if (10..40).contains(&y) && ((10..80).contains(&x) || (130..190).contains(&x)) { 255 } else { 0 }]));
+        assert_eq!(pair_cut(&img, Some(&alpha), &SegmentOptions::default()).unwrap().cut, 105);
+    }
+}
