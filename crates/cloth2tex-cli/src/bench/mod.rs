@@ -35,15 +35,9 @@ pub enum BenchCommand {
     /// and on marketplace-style composites of its garments (frames, banners,
     /// price strips, logos, tinted and gradient grounds, shadows, JPEG).
     Segment {
-        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
-        #[arg(long)]
-        catalog: std::path::PathBuf,
-        /// Composites per pair (0-1000; the background kinds in turn).
-        #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
-        per_pair: usize,
-        /// Seed of the composites.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
+        /// The catalog and its composites.
+        #[command(flatten)]
+        set: CompositeArgs,
         /// Keep each photo, true mask and automatic mask under this folder.
         #[arg(long)]
         keep: Option<std::path::PathBuf>,
@@ -58,15 +52,9 @@ pub enum BenchCommand {
     /// (as it is, and on marketplace-style backgrounds), cut it in two as
     /// `fit --pair` does, and score the cut and each half's automatic mask.
     Pair {
-        /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
-        #[arg(long)]
-        catalog: std::path::PathBuf,
-        /// Composites per pair (0-1000; the background kinds in turn).
-        #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
-        per_pair: usize,
-        /// Seed of the composites.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
+        /// The catalog and its composites.
+        #[command(flatten)]
+        set: CompositeArgs,
         /// Keep each joined image, its cut drawn in red, under this folder.
         #[arg(long)]
         keep: Option<std::path::PathBuf>,
@@ -140,6 +128,20 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// A catalog folder and the marketplace-style composites made of it.
+#[derive(clap::Args)]
+pub struct CompositeArgs {
+    /// Catalog folder laid out as `<category>/<id>/{front,back}.jpg` + masks.
+    #[arg(long)]
+    catalog: std::path::PathBuf,
+    /// Composites per pair (0-1000; the background kinds in turn).
+    #[arg(long, default_value_t = 6, value_parser = crate::ranges::count(0, 1000))]
+    per_pair: usize,
+    /// Seed of the composites.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 /// Arguments of the catalog benchmarks.
@@ -254,8 +256,8 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
-        BenchCommand::Segment { catalog, per_pair, seed, keep, masks_only, json } => {
-            let rows = segment::run(&catalog, per_pair, seed, keep.as_deref(), !masks_only, |r| {
+        BenchCommand::Segment { set, keep, masks_only, json } => {
+            let rows = segment::run(&set.catalog, set.per_pair, set.seed, keep.as_deref(), !masks_only, |r| {
                 if !json {
                     let flag = if r.review { format!("REVIEW: {}", r.reasons.join("; ")) } else { "ok".into() };
                     println!("{:<28} {:<26} mask IoU {:.3} {:.3}  {:.2} s  {flag}", r.pair, r.kind, r.mask_iou[0], r.mask_iou[1], r.seconds);
@@ -275,8 +277,8 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
-        BenchCommand::Pair { catalog, per_pair, seed, keep, json } => {
-            let rows = pair::run(&catalog, per_pair, seed, keep.as_deref(), |r| {
+        BenchCommand::Pair { set, keep, json } => {
+            let rows = pair::run(&set.catalog, set.per_pair, set.seed, keep.as_deref(), |r| {
                 if !json {
                     let cut = match &r.cut {
                         Ok(c) => format!("cut at {c:>4}, {:>4} pixels misplaced, mask IoU {:.3} {:.3}", r.misplaced, r.mask_iou[0], r.mask_iou[1]),
