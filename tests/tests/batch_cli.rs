@@ -152,6 +152,11 @@ fn csv_manifest_paths_are_relative_to_it() {
     std::fs::write(dir.join("empty.csv"), "id,front,back,category\n").unwrap();
     let empty = dir.join("empty.csv");
     common::assert_fails_with(&run(&["batch", empty.to_str().unwrap(), "--out", dir.join("o2").to_str().unwrap()]), &["empty.csv", "no items"]);
+    // `pair` stands for both photos: with one of them, or with neither, the manifest is refused.
+    for (rows, needle) in [("id,front,pair,category\nx,a.jpg,ab.jpg,tshirt\n", "`pair` stands for `front` and `back`"), ("id,front,category\nx,a.jpg,tshirt\n", "give `front` and `back`, or `pair`")] {
+        std::fs::write(dir.join("views.csv"), rows).unwrap();
+        common::assert_fails_with(&run(&["batch", dir.join("views.csv").to_str().unwrap(), "--out", dir.join("o3").to_str().unwrap()]), &["views.csv", "item 1", needle]);
+    }
 }
 
 #[test]

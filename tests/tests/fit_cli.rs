@@ -216,16 +216,23 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
     both.save(&joined).unwrap();
     let out_dir = dir.join("out");
     let o = out_dir.to_str().unwrap();
-    let fit = run(&["fit", "--pair", joined.to_str().unwrap(), "--category", "tshirt", "--out", o, "--steps", "40", "--inpaint", "none", "--quiet"]);
+    let fit = run(&["fit", "--pair", joined.to_str().unwrap(), "--category", "tshirt", "--out", o, "--steps", "80", "--inpaint", "none", "--quiet"]);
     assert!(fit.status.success(), "{}", String::from_utf8_lossy(&fit.stderr));
     let r = report(&out_dir);
     let cut = r["warnings"][0].as_str().unwrap();
     assert!(cut.contains("side by side, cut at column") && cut.contains("the front is the left one"), "{cut}");
     // Each photo is its half, cropped around its garment.
     let photo = image::open(out_dir.join("front_photo.jpg")).unwrap();
-    assert!(photo.width() < 256 && photo.height() <= 256, "{:?}", (photo.width(), photo.height()));
-    // Measured 0.97 / 0.97 with 40 steps.
-    assert!(r["iou"][0].as_f64().unwrap() > 0.93 && r["iou"][1].as_f64().unwrap() > 0.93, "{}", r["iou"]);
+    assert!(photo.width() <= 256 && photo.height() < 256, "{:?}", (photo.width(), photo.height()));
+    // Measured 0.989 / 0.989 with 80 steps, as for the two photos given apart
+    // (0.993 with the default 150; 0.861 with 40, before the schedule's wide blurs are undone).
+    assert!(r["iou"][0].as_f64().unwrap() > 0.95 && r["iou"][1].as_f64().unwrap() > 0.95, "{}", r["iou"]);
+    // A batch manifest names it as `pair`.
+    std::fs::write(dir.join("items.jsonl"), r#"{"id": "both", "pair": "both.png", "category": "tshirt", "steps": 20}"#).unwrap();
+    let batch_dir = dir.join("batch");
+    let batch = run(&["batch", dir.join("items.jsonl").to_str().unwrap(), "--out", batch_dir.to_str().unwrap(), "--inpaint", "none"]);
+    assert!(batch.status.success(), "{}", String::from_utf8_lossy(&batch.stderr));
+    assert!(report(&batch_dir.join("both"))["warnings"][0].as_str().unwrap().contains("side by side"));
     // One garment alone is refused, with nothing written.
     let single = dir.join("single.png");
     front.save(&single).unwrap();

@@ -23,10 +23,11 @@ use crate::item_lock::ItemLock;
 #[derive(Args)]
 pub struct BatchArgs {
     /// Manifest: `.csv` with a header row, or `.jsonl` (one JSON object per
-    /// line). Fields as `fit`'s flags: `front`, `back`, `category` or
-    /// `template` + `template_landmarks`, optional `id`, `front_mask`,
-    /// `back_mask`, `front_landmarks`, `back_landmarks`, `texture_size`,
-    /// `steps`. Paths are relative to the manifest.
+    /// line). Fields as `fit`'s flags: `front` and `back` (or `pair`, with
+    /// an optional `back_left`), `category` or `template` +
+    /// `template_landmarks`, optional `id`, `front_mask`, `back_mask`,
+    /// `front_landmarks`, `back_landmarks`, `texture_size`, `steps`. Paths
+    /// are relative to the manifest.
     manifest: PathBuf,
     /// Output folder: one sub-folder per item, and `summary.json`.
     #[arg(long)]
@@ -50,8 +51,10 @@ pub struct BatchArgs {
 #[serde(deny_unknown_fields)]
 struct Item {
     id: Option<String>,
-    front: PathBuf,
-    back: PathBuf,
+    front: Option<PathBuf>,
+    back: Option<PathBuf>,
+    pair: Option<PathBuf>,
+    back_left: Option<bool>,
     category: Option<String>,
     front_mask: Option<PathBuf>,
     back_mask: Option<PathBuf>,
@@ -108,10 +111,16 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
             bail!("{}: item {}: id `{id}` is repeated or not a plain folder name", path.display(), n + 1);
         }
         item.id = Some(id);
-        for p in [&mut item.front, &mut item.back] {
-            *p = base.join(&*p);
+        let per_view = [&item.front, &item.back, &item.front_mask, &item.back_mask, &item.front_landmarks, &item.back_landmarks];
+        match (&item.pair, &item.front, &item.back) {
+            (Some(_), ..) if per_view.iter().any(|p| p.is_some()) => {
+                bail!("{}: item {}: `pair` stands for `front` and `back` and takes no masks or landmarks", path.display(), n + 1)
+            }
+            (None, Some(_), Some(_)) if item.back_left.is_some() => bail!("{}: item {}: `back_left` goes with `pair`", path.display(), n + 1),
+            (None, f, b) if f.is_none() || b.is_none() => bail!("{}: item {}: give `front` and `back`, or `pair`", path.display(), n + 1),
+            _ => {}
         }
-        for p in [&mut item.front_mask, &mut item.back_mask, &mut item.front_landmarks, &mut item.back_landmarks, &mut item.template, &mut item.template_landmarks]
+        for p in [&mut item.front, &mut item.back, &mut item.pair, &mut item.front_mask, &mut item.back_mask, &mut item.front_landmarks, &mut item.back_landmarks, &mut item.template, &mut item.template_landmarks]
             .into_iter()
             .flatten()
         {
@@ -162,8 +171,14 @@ fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, pa
         let template = templates.of(item)?;
         let d = FitConfig::default();
         let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.map_or(d.texture_size, TextureSize::Fixed), ..d };
-        let front = Photo::open(&item.front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref());
-        let back = Photo::open(&item.back).with_files(item.back_mask.as_deref(), item.back_landmarks.as_deref());
+        let [front, back] = match (&item.pair, &item.front, &item.back) {
+            (Some(pair), ..) => cloth2tex::photos_side_by_side(pair, item.back_left.unwrap_or(false))?,
+            (None, Some(front), Some(back)) => [
+                Photo::open(front).with_files(item.front_mask.as_deref(), item.front_landmarks.as_deref()),
+                Photo::open(back).with_files(item.back_mask.as_deref(), item.back_landmarks.as_deref()),
+            ],
+            _ => unreachable!("items are checked when the manifest is read"),
+        };
         let options = Options { fit, inpaint: inpaint.clone() };
         let mut garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
         garment.page = page.clone();

@@ -124,32 +124,27 @@ pub fn run(args: FitArgs) -> Result<()> {
     let start = Instant::now();
     let show = Show { bars: !args.quiet, warnings: true };
     let (name, garment) = staged(&args.out, |dir| -> Result<(String, Garment)> {
-        // What reading the inputs said before the fit (a side-by-side cut).
-        let (template, photos, said) = match &args.example {
+        let (template, photos) = match &args.example {
             Some(name) => {
                 let inputs = dir.join("inputs");
                 std::fs::create_dir_all(&inputs)?;
                 Scene::new(name, &[], Some(args.seed), 512)?.write_pair(&inputs, &pattern_texture(512, args.seed))?;
                 let p = |side: &str| Photo::open(inputs.join(format!("{side}.png"))).with_landmarks_file(inputs.join(format!("{side}_landmarks.json")));
-                (cloth2tex::builtin_template(name)?, [p("front"), p("back")], Vec::new())
+                (cloth2tex::builtin_template(name)?, [p("front"), p("back")])
             }
             None if args.pair.is_some() => {
                 let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
-                let mut said = Vec::new();
-                let photos = cloth2tex::photos_side_by_side(args.pair.as_deref().expect("given"), args.back_left, &mut |m| said.push(m))?;
-                said.iter().for_each(|m| eprintln!("warning: {m}"));
-                (template, photos, said)
+                (template, cloth2tex::photos_side_by_side(args.pair.as_deref().expect("given"), args.back_left)?)
             }
             None => {
                 let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
                 let need = |p: &Option<PathBuf>, what: &str| p.clone().ok_or_else(|| anyhow::anyhow!("no {what} photo given"));
                 let front = Photo::open(need(&args.front, "front")?).with_files(args.front_mask.as_deref(), args.front_landmarks.as_deref());
                 let back = Photo::open(need(&args.back, "back")?).with_files(args.back_mask.as_deref(), args.back_landmarks.as_deref());
-                (template, [front, back], Vec::new())
+                (template, [front, back])
             }
         };
         let mut garment = fit_with_progress(&template, &photos, &options, show)?;
-        garment.fit.report.warnings.splice(0..0, said);
         garment.page = args.page.page();
         garment.write_into(dir)?;
         Ok((template.name.clone(), garment))

@@ -28,18 +28,20 @@ pub struct Photo {
     name: PathBuf,
     mask: Option<Source<GrayImage>>,
     landmarks: Option<Source<BTreeMap<String, Vec2>>>,
+    /// Warnings of how the photo was made, told when it is read.
+    notes: Vec<String>,
 }
 
 impl Photo {
     /// The photo in the file at `path`.
     pub fn open(path: impl AsRef<Path>) -> Self {
         let path = path.as_ref().to_path_buf();
-        Photo { image: Source::File(path.clone()), name: path, mask: None, landmarks: None }
+        Photo { image: Source::File(path.clone()), name: path, mask: None, landmarks: None, notes: Vec::new() }
     }
 
     /// A decoded photo; `name` stands for it in messages and outputs.
     pub fn from_image(image: impl Into<DynamicImage>, name: impl AsRef<Path>) -> Self {
-        Photo { image: Source::Given(image.into()), name: name.as_ref().to_path_buf(), mask: None, landmarks: None }
+        Photo { image: Source::Given(image.into()), name: name.as_ref().to_path_buf(), mask: None, landmarks: None, notes: Vec::new() }
     }
 
     /// With the garment mask in the file at `path` (garment > 127).
@@ -66,6 +68,13 @@ impl Photo {
         self
     }
 
+    /// With warnings about how the photo was made (cut out of a larger
+    /// image, ...), told when it is read and kept in the fit's report.
+    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Self {
+        self.notes.extend(notes);
+        self
+    }
+
     /// With the mask and landmark files given where present (`None`: none).
     pub fn with_files(self, mask: Option<&Path>, landmarks: Option<&Path>) -> Self {
         let p = match mask {
@@ -81,6 +90,7 @@ impl Photo {
     /// Reads and checks everything into a view ready to fit; `warn` hears
     /// of problems the fit can live with.
     pub fn view(&self, warn: &mut dyn FnMut(String)) -> Result<View, Error> {
+        self.notes.iter().for_each(|n| warn(n.clone()));
         let photo = match &self.image {
             Source::File(path) => open_image(path, warn)?,
             Source::Given(img) => img.clone(),

@@ -12,12 +12,14 @@ use crate::{Error, Photo};
 /// The front and back photos of the image at `path`, which shows both
 /// side by side: cut apart where [`cloth2tex_segment::pair_cut`] finds
 /// the gap between the two garments, each photo cropped around its
-/// garment. The front is the left one (`back_left`: the right one).
-/// `warn` hears where the image was cut; a cut-out's alpha channel finds
-/// the garments where it has one.
-pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool, warn: &mut dyn FnMut(String)) -> Result<[Photo; 2], Error> {
+/// garment. The front is the left one (`back_left`: the right one). A
+/// cut-out's alpha channel finds the garments where it has one. Where the
+/// image was cut (and any warning of reading it) is told when the front
+/// photo is read, and so lands in the fit's report.
+pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool) -> Result<[Photo; 2], Error> {
     let path = path.as_ref();
-    let image = open_image(path, warn)?;
+    let mut notes = Vec::new();
+    let image = open_image(path, &mut |m| notes.push(m))?;
     let alpha = image.color().has_alpha().then(|| image::GrayImage::from_fn(image.width(), image.height(), |x, y| image::Luma([image.get_pixel(x, y)[3]])));
     let alpha = alpha.filter(|a| a.pixels().any(|p| p[0] < 255));
     let pair = pair_cut(&image.to_rgb8(), alpha.as_ref(), &SegmentOptions::default()).map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
@@ -25,6 +27,6 @@ pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool, warn: &mut d
     let name = |side: &str| format!("{} ({side})", path.display());
     let (front, back) = if back_left { (right, left) } else { (left, right) };
     let sides = if back_left { ["right", "left"] } else { ["left", "right"] };
-    warn(format!("{}: front and back side by side, cut at column {}: the front is the {} one", path.display(), pair.cut, sides[0]));
-    Ok([Photo::from_image(front, name(sides[0])), Photo::from_image(back, name(sides[1]))])
+    notes.push(format!("{}: front and back side by side, cut at column {}: the front is the {} one", path.display(), pair.cut, sides[0]));
+    Ok([Photo::from_image(front, name(sides[0])).with_notes(notes), Photo::from_image(back, name(sides[1]))])
 }

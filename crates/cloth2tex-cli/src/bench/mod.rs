@@ -55,7 +55,7 @@ pub enum BenchCommand {
         /// The catalog and its composites.
         #[command(flatten)]
         set: CompositeArgs,
-        /// Keep each joined image, its cut drawn in red, under this folder.
+        /// Keep each joined image under this folder, its cut drawn in red and the two photos in green.
         #[arg(long)]
         keep: Option<std::path::PathBuf>,
         /// Print one JSON object.

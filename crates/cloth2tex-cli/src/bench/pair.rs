@@ -45,7 +45,8 @@ fn joined<P: image::Pixel<Subpixel = u8>>(left: &image::ImageBuffer<P, Vec<u8>>,
 }
 
 /// Scores one joined image with its joined hand-made mask, the front
-/// left; with `keep`, saves the image there with the cut drawn in red.
+/// left; with `keep`, saves the image there with the cut drawn in red
+/// and the two photos' boxes in green.
 fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_width: u32, template: &Template, fitter: &Fitter, keep: Option<&Path>) -> Result<Row> {
     let start = Instant::now();
     let found = pair_cut(image, None, &SegmentOptions::default()).map_err(|e| e.to_string());
@@ -54,6 +55,11 @@ fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_wi
         let mut shown = image.clone();
         if let Ok(p) = &found {
             (0..shown.height()).for_each(|y| shown.put_pixel(p.cut, y, image::Rgb([255, 0, 0])));
+            for &(x0, y0, x1, y1) in &p.photos {
+                let green = image::Rgb([0, 170, 0]);
+                (x0..x1).for_each(|x| [y0, y1 - 1].iter().for_each(|&y| shown.put_pixel(x, y, green)));
+                (y0..y1).for_each(|y| [x0, x1 - 1].iter().for_each(|&x| shown.put_pixel(x, y, green)));
+            }
         }
         std::fs::create_dir_all(dir)?;
         shown.save(dir.join(format!("{}_{kind}.jpg", pair.replace('/', "_"))))?;
