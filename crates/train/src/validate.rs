@@ -2,7 +2,7 @@
 //! textures against the ground truth (and of the diffusion baseline, once),
 //! a grid of examples, and the CSV log.
 
-use std::io::Write;
+use std::io::{BufRead, Write};
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -117,9 +117,15 @@ impl Log {
     /// Opens `path`, appending when resuming.
     pub fn open(path: &Path, append: bool) -> Result<Self> {
         let cannot = || format!("{}: cannot write", path.display());
-        let existing = if append && path.is_file() { std::fs::read_to_string(path).with_context(cannot)? } else { String::new() };
-        let header = existing.lines().next().filter(|h| !h.is_empty());
-        let columns = header.unwrap_or(HEADER).split(',').map(str::to_owned).collect();
+        // Only the header of the log continued is read, not its rows.
+        let header = if append && path.is_file() {
+            let mut first = String::new();
+            std::io::BufReader::new(std::fs::File::open(path).with_context(cannot)?).read_line(&mut first).with_context(cannot)?;
+            Some(first.trim_end().to_owned()).filter(|h| !h.is_empty())
+        } else {
+            None
+        };
+        let columns = header.as_deref().unwrap_or(HEADER).split(',').map(str::to_owned).collect();
         let mut file = std::fs::OpenOptions::new().create(true).append(header.is_some()).write(true).truncate(header.is_none()).open(path).with_context(cannot)?;
         if header.is_none() {
             writeln!(file, "{HEADER}")?;
