@@ -5,7 +5,7 @@
 
 use image::{GrayImage, RgbImage};
 
-use crate::{garment_mask, morphology, regions, SegmentOptions};
+use crate::{garment_candidates, morphology, regions, SegmentOptions};
 
 /// Least area of the second garment, a share of the first's: anything
 /// smaller beside a garment is a tag, a logo or a swatch.
@@ -91,14 +91,15 @@ const ROUNDS: usize = 3;
 
 /// Where `image`, showing two garments side by side, is cut into two
 /// photos. The garments are the two largest opaque regions of `alpha` (a
-/// cut-out's alpha channel, the image's size), or else segmented as
-/// [`garment_mask`] does: the first, then the first once the first is
-/// painted over with the ground beside it (again where what is found lies
-/// over the first: its shadow). A soft shadow that joins the two makes
-/// them one garment, and the image is refused.
+/// cut-out's alpha channel, the image's size), or else segmented: the
+/// first as [`crate::garment_mask`] finds it, the second once the first is
+/// painted over with the ground beside it, as the first of its
+/// [`garment_candidates`] that does not lie over the first (painted over
+/// in turn where none is clear of it: its shadow). Where a soft shadow
+/// joins the two into one preferred mask, the other candidates (shadows
+/// crossed) are tried as the first garment, in their order.
 pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
     let (w, h) = image.dimensions();
-    let bools = |m: &GrayImage| -> Vec<bool> { m.as_raw().iter().map(|&v| v > 127).collect() };
     if let Some(a) = alpha {
         let opaque = bools(a);
         let first = regions::largest_component(&opaque, w, h).ok_or(crate::SegmentError::Empty)?;
@@ -106,22 +107,48 @@ pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptio
         let first = Found::of(&first, w).ok_or(crate::SegmentError::Empty)?;
         return side_by_side(first, regions::largest_component(&rest, w, h).and_then(|m| Found::of(&m, w)), w, h);
     }
-    let mask = bools(&garment_mask(image, opts)?);
-    let first = Found::of(&mask, w).ok_or(crate::SegmentError::Empty)?;
-    let (mut painted, mut over, mut second) = (image.clone(), mask, None);
+    let mut refusal = None;
+    for candidate in garment_candidates(image, opts)? {
+        let mask = bools(&candidate.mask);
+        let first = Found::of(&mask, w).ok_or(crate::SegmentError::Empty)?;
+        match beside(image, &first, mask, opts).and_then(|second| side_by_side(first, second, w, h)) {
+            Ok(pair) => return Ok(pair),
+            // The preferred mask's refusal is the one told.
+            Err(e) => refusal = refusal.or(Some(e)),
+        }
+    }
+    Err(refusal.unwrap_or(PairError::Segment(crate::SegmentError::Empty)))
+}
+
+/// Pixels of a mask image above half.
+fn bools(mask: &GrayImage) -> Vec<bool> {
+    mask.as_raw().iter().map(|&v| v > 127).collect()
+}
+
+/// The garment beside `first` (found as `over`) in `image`: `over` painted
+/// over, the first of the painted image's candidates clear of `first`'s
+/// columns; none where nothing is found.
+fn beside(image: &RgbImage, first: &Found, mut over: Vec<bool>, opts: &SegmentOptions) -> Result<Option<Found>, PairError> {
+    let (w, h) = image.dimensions();
+    let (mut painted, mut last) = (image.clone(), None);
     for _ in 0..ROUNDS {
         painted = painted_over(&painted, &morphology::dilate(&over, w, h, ERASE_GROWTH));
-        over = match garment_mask(&painted, opts) {
-            Ok(m) => bools(&m),
+        let candidates = match garment_candidates(&painted, opts) {
+            Ok(c) => c,
             Err(crate::SegmentError::Empty) => break,
             Err(e) => return Err(PairError::One(format!("beside it, {e}"))),
         };
-        second = Found::of(&over, w);
-        if second.is_none_or(|s| !s.lies_over(&first)) {
+        let found: Vec<(Option<Found>, Vec<bool>)> = candidates.iter().map(|c| bools(&c.mask)).map(|m| (Found::of(&m, w), m)).collect();
+        if let Some(clear) = found.iter().find_map(|(f, _)| f.filter(|f| !f.lies_over(first))) {
+            return Ok(Some(clear));
+        }
+        // None is clear of it: the preferred one is painted over in turn.
+        (last, over) = found.into_iter().next().expect("at least one candidate");
+        if last.is_none() {
             break;
         }
     }
-    side_by_side(first, second, w, h)
+    Ok(last)
 }
 
 /// The pair the `first` garment found and the `second` one beside it
@@ -213,6 +240,24 @@ mod tests {
         assert!(tag.to_string().contains("% of its area"), "{tag}");
         // Touching: one garment as wide as both.
         assert!(matches!(pair_cut(&blocks(240, &[(20, 120), (120, 220)]), None, &opts), Err(PairError::One(_))));
+    }
+
+    #[test]
+    fn two_garments_joined_by_a_soft_shadow_are_cut_apart() {
+        // Each block casts a soft shadow (its box moved 40 px right and 8 down,
+        // fading over 12 px); the left one's reaches the right block.
+        let shade = |x: i32, y: i32, x0: i32| {
+            let (dx, dy) = ((x0 - x).max(x - (x0 + 89)).max(0), (28 - y).max(y - 97).max(0));
+            (1.0 - ((dx * dx + dy * dy) as f32).sqrt() / 12.0).max(0.0)
+        };
+        let img = RgbImage::from_fn(300, 120, |x, y| match (x, y) {
+            (30..120 | 170..260, 20..90) => Rgb([40, 40, 90]),
+            _ => Rgb([(255.0 - 30.0 * shade(x as i32, y as i32, 70).max(shade(x as i32, y as i32, 210))).round() as u8; 3]),
+        });
+        let pair = pair_cut(&img, None, &SegmentOptions::default()).unwrap();
+        assert!((120..170).contains(&pair.cut), "{pair:?}");
+        let [(l0, _, l1, _), (r0, _, r1, _)] = pair.photos;
+        assert!(l0 <= 30 && l1 >= 120 && r0 <= 170 && r1 >= 260, "{pair:?}");
     }
 
     #[test]

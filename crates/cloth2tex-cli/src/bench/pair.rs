@@ -26,6 +26,8 @@ pub struct Row {
     pub pair: String,
     /// `catalog` (the photos joined as they are) or the background kind.
     pub kind: String,
+    /// The front photo alone, which is to be refused: any cut is wrong.
+    pub single: bool,
     /// The cut column, or why the image was refused.
     pub cut: Result<u32, String>,
     /// Garment pixels (hand-made masks) on the wrong side of the cut.
@@ -87,11 +89,12 @@ fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_wi
         }
     }
     let cut = found.map(|p| p.cut);
-    Ok(Row { pair: pair.to_string(), kind, cut, misplaced, mask_iou: mask_iou_pair, seconds })
+    Ok(Row { pair: pair.to_string(), kind, single: false, cut, misplaced, mask_iou: mask_iou_pair, seconds })
 }
 
 /// Runs the joined catalog pairs of `root` and `per_pair` composites of
-/// each (the background kinds in turn, seeds drawn from `seed`); `keep`
+/// each (the background kinds in turn, seeds drawn from `seed`), then each
+/// front photo alone and its composites alike (to be refused); `keep`
 /// receives each image with its cut drawn.
 pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
     // Masks are scored in the photos' frame: no levelling.
@@ -103,19 +106,24 @@ pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, mut eac
         let [front, back] = [truth(&dir, "front")?, truth(&dir, "back")?];
         let image = joined(&front.image, &back.image, image::Rgb([255; 3]));
         let mask = joined(&front.truth, &back.truth, image::Luma([0]));
-        let row = score(&pair, "catalog".into(), &image, &mask, front.image.width(), &template, &fitter, keep)?;
-        each(&row);
-        rows.push(row);
-        for k in 0..per_pair {
-            let kind = Kind::ALL[(index + k) % Kind::ALL.len()];
-            let s = seed.wrapping_mul(1_000_003).wrapping_add((index * 64 + k) as u64);
-            let c = composite(&image, &mask, kind, s, image.width());
-            // The composite scales the joined garments as one: the front's photo edge moves with them.
-            let edge = column_between(&c.mask);
-            let name = serde_json::to_value(kind)?.as_str().unwrap_or("composite").to_string();
-            let row = score(&pair, format!("{name}-{k}"), &c.image, &c.mask, edge, &template, &fitter, keep)?;
-            each(&row);
-            rows.push(row);
+        for (single, (image, mask)) in [(false, (&image, &mask)), (true, (&front.image, &front.truth))] {
+            let mut run_one = |kind: String, image: &RgbImage, mask: &GrayImage, edge: u32| -> Result<()> {
+                let name = if single { format!("single-{kind}") } else { kind };
+                let row = Row { single, ..score(&pair, name, image, mask, edge, &template, &fitter, keep)? };
+                each(&row);
+                rows.push(row);
+                Ok(())
+            };
+            run_one("catalog".into(), image, mask, if single { image.width() } else { front.image.width() })?;
+            for k in 0..per_pair {
+                let kind = Kind::ALL[(index + k) % Kind::ALL.len()];
+                let s = seed.wrapping_mul(1_000_003).wrapping_add((index * 64 + k) as u64);
+                let c = composite(image, mask, kind, s, image.width());
+                // The composite scales the joined garments as one: the front's photo edge moves with them.
+                let edge = if single { c.image.width() } else { column_between(&c.mask) };
+                let name = serde_json::to_value(kind)?.as_str().unwrap_or("composite").to_string();
+                run_one(format!("{name}-{k}"), &c.image, &c.mask, edge)?;
+            }
         }
     }
     Ok(rows)
