@@ -97,7 +97,8 @@ const ROUNDS: usize = 3;
 /// [`garment_candidates`] that does not lie over the first (painted over
 /// in turn where none is clear of it: its shadow). Where a soft shadow
 /// joins the two into one preferred mask, the other candidates (shadows
-/// crossed) are tried as the first garment, in their order.
+/// crossed) are tried as the first garment, in their order. Where none
+/// gives a pair, the image is refused for the preferred mask's reason.
 pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
     let (w, h) = image.dimensions();
     if let Some(a) = alpha {
