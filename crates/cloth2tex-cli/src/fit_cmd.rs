@@ -132,16 +132,18 @@ pub fn run(args: FitArgs) -> Result<()> {
                 let p = |side: &str| Photo::open(inputs.join(format!("{side}.png"))).with_landmarks_file(inputs.join(format!("{side}_landmarks.json")));
                 (cloth2tex::builtin_template(name)?, [p("front"), p("back")])
             }
-            None if args.pair.is_some() => {
-                let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
-                (template, cloth2tex::photos_side_by_side(args.pair.as_deref().expect("given"), args.back_left)?)
-            }
             None => {
                 let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
-                let need = |p: &Option<PathBuf>, what: &str| p.clone().ok_or_else(|| anyhow::anyhow!("no {what} photo given"));
-                let front = Photo::open(need(&args.front, "front")?).with_files(args.front_mask.as_deref(), args.front_landmarks.as_deref());
-                let back = Photo::open(need(&args.back, "back")?).with_files(args.back_mask.as_deref(), args.back_landmarks.as_deref());
-                (template, [front, back])
+                let photos = match &args.pair {
+                    Some(pair) => cloth2tex::photos_side_by_side(pair, args.back_left)?,
+                    None => {
+                        let need = |p: &Option<PathBuf>, what: &str| p.clone().ok_or_else(|| anyhow::anyhow!("no {what} photo given"));
+                        let front = Photo::open(need(&args.front, "front")?).with_files(args.front_mask.as_deref(), args.front_landmarks.as_deref());
+                        let back = Photo::open(need(&args.back, "back")?).with_files(args.back_mask.as_deref(), args.back_landmarks.as_deref());
+                        [front, back]
+                    }
+                };
+                (template, photos)
             }
         };
         let mut garment = fit_with_progress(&template, &photos, &options, show)?;

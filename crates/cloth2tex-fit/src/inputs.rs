@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use glam::Vec2;
-use image::{GrayImage, RgbImage};
+use image::{GrayImage, RgbImage, RgbaImage};
 
 use crate::error::FitError;
 
@@ -55,6 +55,19 @@ pub const MIN_SIDE: u32 = 32;
 
 /// Fewest garment pixels a mask must hold (a 16 x 16 square).
 pub const MIN_MASK_PIXELS: usize = 256;
+
+/// An alpha channel is a garment mask only where some pixel lies below
+/// this (one that is all but opaque is not).
+const OPAQUE_ALPHA: u8 = 250;
+
+/// The garment mask (255 where alpha > 127) that a photo's alpha channel
+/// gives, as fits read it: none where the photo is opaque or all but
+/// opaque (every alpha at least 250; an RGB photo's is 255).
+pub fn alpha_mask(rgba: &RgbaImage) -> Option<GrayImage> {
+    rgba.pixels()
+        .any(|p| p[3] < OPAQUE_ALPHA)
+        .then(|| GrayImage::from_fn(rgba.width(), rgba.height(), |x, y| image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])))
+}
 
 /// Decodes the image file at `path` (PNG, JPEG or WebP) whole, upright
 /// (its EXIF orientation applied) and within [`MAX_PIXELS`]; `warn` hears
@@ -124,9 +137,10 @@ impl View {
             )));
         }
         let rgba = photo.to_rgba8();
-        let alpha_used = photo.color().has_alpha() && rgba.pixels().any(|p| p[3] < 250);
+        let alpha = if photo.color().has_alpha() { alpha_mask(&rgba) } else { None };
+        let alpha_used = alpha.is_some();
         let mut auto_masks = Vec::new();
-        let (mask_img, mask_source) = match (alpha_used, mask) {
+        let (mask_img, mask_source) = match (alpha, mask) {
             (_, Some((m_img, m))) => {
                 if m_img.dimensions() != rgba.dimensions() {
                     return Err(FitError::Input(format!(
@@ -144,13 +158,8 @@ impl View {
                 });
                 (bin, MaskSource::File)
             }
-            (true, None) => {
-                let bin = GrayImage::from_fn(rgba.width(), rgba.height(), |x, y| {
-                    image::Luma([if rgba.get_pixel(x, y)[3] > 127 { 255 } else { 0 }])
-                });
-                (bin, MaskSource::Alpha)
-            }
-            (false, None) => {
+            (Some(bin), None) => (bin, MaskSource::Alpha),
+            (None, None) => {
                 auto_masks = cloth2tex_segment::garment_candidates(&photo.to_rgb8(), &cloth2tex_segment::SegmentOptions::default())
                     .map_err(|e| FitError::Input(format!("{}: no alpha channel and no mask file, and {e} (--front-mask / --back-mask)", source.display())))?;
                 (auto_masks[0].mask.clone(), MaskSource::Auto)

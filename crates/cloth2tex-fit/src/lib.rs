@@ -59,7 +59,7 @@ pub use cloth2tex_mesh::landmarks::VOCABULARY;
 pub use config::{FitConfig, Optimizer, TextureMethod, Weights, STEPS, TEXTURE_SIZES, WORK_SIZES};
 pub use error::FitError;
 pub use figures::{alpha_iou, mean_distance, photometric_error};
-pub use inputs::{jpeg_is_whole, open_image, read_labelme, MaskSource, View, MAX_PIXELS, MIN_MASK_PIXELS, MIN_SIDE};
+pub use inputs::{alpha_mask, jpeg_is_whole, open_image, read_labelme, MaskSource, View, MAX_PIXELS, MIN_MASK_PIXELS, MIN_SIDE};
 pub use level::{ground_colour, inside_page, tilt, Levelling, Tilt, MAX_TILT, MIN_GAIN, MIN_SYMMETRY, MIN_TILT};
 pub use mask_choice::{MAX_OUTLINE_SHARE, SWITCH_MARGIN};
 pub use report::{Event, Fit, Report, StageReport};

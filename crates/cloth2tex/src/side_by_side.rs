@@ -3,9 +3,8 @@
 
 use std::path::Path;
 
-use cloth2tex_fit::open_image;
+use cloth2tex_fit::{alpha_mask, open_image};
 use cloth2tex_segment::{pair_cut, SegmentOptions};
-use image::GenericImageView;
 
 use crate::{Error, Photo};
 
@@ -20,8 +19,8 @@ pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool) -> Result<[P
     let path = path.as_ref();
     let mut notes = Vec::new();
     let image = open_image(path, &mut |m| notes.push(m))?;
-    let alpha = image.color().has_alpha().then(|| image::GrayImage::from_fn(image.width(), image.height(), |x, y| image::Luma([image.get_pixel(x, y)[3]])));
-    let alpha = alpha.filter(|a| a.pixels().any(|p| p[0] < 255));
+    // The garments are found in the alpha channel where a fit would take it for the mask.
+    let alpha = if image.color().has_alpha() { alpha_mask(&image.to_rgba8()) } else { None };
     let pair = pair_cut(&image.to_rgb8(), alpha.as_ref(), &SegmentOptions::default()).map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
     let [left, right] = pair.photos.map(|(x0, y0, x1, y1)| image.crop_imm(x0, y0, x1 - x0, y1 - y0));
     let name = |side: &str| format!("{} ({side})", path.display());
