@@ -205,15 +205,21 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
     // Front and back on one white ground, as a listing shows them (no alpha: segmented).
     let side = |name: &str| image::open(rendered.join(name)).unwrap().to_rgba8();
     let (front, back) = (side("front.png"), side("back.png"));
-    let mut both = image::RgbImage::from_pixel(512, 256, image::Rgb([255; 3]));
-    for (photo, x0) in [(&front, 0), (&back, 256)] {
-        for (x, y, p) in photo.enumerate_pixels() {
-            let a = p[3] as f32 / 255.0;
-            both.put_pixel(x0 + x, y, image::Rgb(std::array::from_fn(|c| (p[c] as f32 * a + 255.0 * (1.0 - a)).round() as u8)));
+    // The photos at the given corners of a white `w` x `h` ground.
+    let join = |name: &str, w: u32, h: u32, at: [(&image::RgbaImage, u32, u32); 2]| {
+        let mut both = image::RgbImage::from_pixel(w, h, image::Rgb([255; 3]));
+        for (photo, x0, y0) in at {
+            for (x, y, p) in photo.enumerate_pixels() {
+                let a = p[3] as f32 / 255.0;
+                both.put_pixel(x0 + x, y0 + y, image::Rgb(std::array::from_fn(|c| (p[c] as f32 * a + 255.0 * (1.0 - a)).round() as u8)));
+            }
         }
-    }
-    let joined = dir.join("both.png");
-    both.save(&joined).unwrap();
+        both.save(dir.join(name)).unwrap();
+        dir.join(name)
+    };
+    let joined = join("both.png", 512, 256, [(&front, 0, 0), (&back, 256, 0)]);
+    // The back above the front, for the batch below.
+    join("stacked.png", 256, 512, [(&back, 0, 0), (&front, 0, 256)]);
     let out_dir = dir.join("out");
     let o = out_dir.to_str().unwrap();
     let fit = run(&["fit", "--pair", joined.to_str().unwrap(), "--category", "tshirt", "--out", o, "--steps", "80", "--inpaint", "none", "--quiet"]);
@@ -227,19 +233,20 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
     // Measured 0.989 / 0.989 with 80 steps, as for the two photos given apart
     // (0.993 with the default 150; 0.861 with 40, before the schedule's wide blurs are undone).
     assert!(r["iou"][0].as_f64().unwrap() > 0.95 && r["iou"][1].as_f64().unwrap() > 0.95, "{}", r["iou"]);
-    // A batch manifest names it as `pair`.
-    std::fs::write(dir.join("items.jsonl"), r#"{"id": "both", "pair": "both.png", "category": "tshirt", "steps": 20}"#).unwrap();
+    // A batch manifest names it as `pair`; the back above the front is cut across.
+    std::fs::write(dir.join("items.jsonl"), r#"{"id": "stacked", "pair": "stacked.png", "back_left": true, "category": "tshirt", "steps": 20}"#).unwrap();
     let batch_dir = dir.join("batch");
     let batch = run(&["batch", dir.join("items.jsonl").to_str().unwrap(), "--out", batch_dir.to_str().unwrap(), "--inpaint", "none"]);
     assert!(batch.status.success(), "{}", String::from_utf8_lossy(&batch.stderr));
-    assert!(report(&batch_dir.join("both"))["warnings"][0].as_str().unwrap().contains("side by side"));
+    let cut = report(&batch_dir.join("stacked"))["warnings"][0].as_str().unwrap().to_string();
+    assert!(cut.contains("one above the other, cut at row") && cut.contains("the front is the bottom one"), "{cut}");
     // One garment alone is refused, with nothing written.
     let single = dir.join("single.png");
     front.save(&single).unwrap();
     let refused = dir.join("refused");
     assert_fails_with(
         &run(&["fit", "--pair", single.to_str().unwrap(), "--category", "tshirt", "--out", refused.to_str().unwrap(), "--quiet"]),
-        &["single.png", "one garment found, not two side by side"],
+        &["single.png", "one garment found, not two side by side or one above the other"],
     );
     assert!(!refused.exists(), "a refused pair leaves no output folder");
 }

@@ -29,11 +29,12 @@ pub struct FitArgs {
     #[arg(long, required_unless_present_any = ["example", "pair"])]
     back: Option<PathBuf>,
     /// One image with the front and the back side by side (front on the
-    /// left): cut in two where the garments part, each cropped around its
-    /// garment; masks come from alpha or segmentation, landmarks from the fit.
+    /// left) or one above the other (front on top): cut in two where the
+    /// garments part, each cropped around its garment; masks come from
+    /// alpha or segmentation, landmarks from the fit.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["front", "back", "front_mask", "back_mask", "front_landmarks", "back_landmarks", "example"])]
     pair: Option<PathBuf>,
-    /// With --pair: the back is the left one.
+    /// With --pair: the back is the left (or top) one.
     #[arg(long, requires = "pair")]
     back_left: bool,
     /// Garment category (see `templates list`).

@@ -50,8 +50,7 @@ pub const BACKGROUND_TOLERANCE: u8 = 5;
 pub const MAX_COVERAGE: f32 = 0.7;
 /// Least of the photo a garment mask must cover.
 pub const MIN_COVERAGE: f32 = 0.01;
-/// A mask that fills more of its (large) box than this is a panel, not a garment.
-pub const MAX_BOX_FILL: f32 = 0.92;
+pub use cloth2tex_segment::MAX_BOX_FILL;
 /// ... where its box covers at least this much of the photo.
 pub const PANEL_BOX_SHARE: f32 = 0.25;
 /// Most of the mask that may have the background colour.

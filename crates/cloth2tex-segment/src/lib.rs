@@ -12,8 +12,12 @@ mod regions;
 use image::{GrayImage, Luma, RgbImage};
 
 pub use background::{border_colour, median_colour, Background};
-pub use pair::{pair_cut, Pair, PairError, CROP_MARGIN, MIN_ROW_OVERLAP, MIN_SECOND_AREA};
+pub use pair::{pair_cut, Pair, PairError, CROP_MARGIN, MAX_ASPECT_RATIO, MIN_SECOND_AREA, MIN_SHARED_SPAN};
 pub use regions::connected_regions;
+
+/// A mask that fills more of its (large) box than this is a panel, not a
+/// garment: a frame's inner ground, a banner.
+pub const MAX_BOX_FILL: f32 = 0.92;
 
 /// Why a photo cannot be segmented.
 #[derive(Debug, thiserror::Error)]

@@ -1,19 +1,31 @@
-//! One image that shows the front and the back side by side, as many
-//! listings do: where to cut it into two photos. The largest garment is
-//! found first, then the largest once it is painted over; the cut runs
-//! down the middle of the gap between them.
+//! One image that shows the front and the back side by side (or one
+//! above the other), as many listings do: where to cut it into two
+//! photos. The largest garment is found first, then the largest once it is
+//! painted over; the cut runs down the middle of the gap between them.
 
 use image::{GrayImage, RgbImage};
 
-use crate::{garment_candidates, morphology, regions, SegmentOptions};
+use crate::{garment_candidates, morphology, regions, SegmentOptions, MAX_BOX_FILL};
 
-/// Least area of the second garment, a share of the first's: anything
+/// Least area of the smaller garment, a share of the larger's: anything
 /// smaller beside a garment is a tag, a logo or a swatch.
 pub const MIN_SECOND_AREA: f32 = 0.4;
 
-/// Least share of the shorter garment's height that the two must have in
-/// common: side by side, not one above the other.
-pub const MIN_ROW_OVERLAP: f32 = 0.5;
+/// Least share of the shorter garment's height that two garments side by
+/// side must have in common (of the narrower one's width, for two one
+/// above the other).
+pub const MIN_SHARED_SPAN: f32 = 0.5;
+
+/// Least share of the preferred mask's area that another candidate tried
+/// as the first garment must hold: where a soft shadow joins two garments,
+/// each holds about two fifths of it; smaller ones are pieces of a garment
+/// (a light panel taken for a shadow).
+const MIN_FIRST_SHARE: f32 = 0.2;
+
+/// Most that the two garments' boxes may differ in shape (width over
+/// height, the larger ratio over the smaller): the front and back of one
+/// garment have boxes of like shape, a banner beside a garment does not.
+pub const MAX_ASPECT_RATIO: f32 = 2.0;
 
 /// How far (pixels) the first garment's mask is grown before it is
 /// painted over: its edge's halo goes with it.
@@ -22,12 +34,20 @@ const ERASE_GROWTH: u32 = 4;
 /// Why an image could not be cut into a front and a back photo.
 #[derive(Debug, thiserror::Error)]
 pub enum PairError {
-    /// Fewer than two garments were found side by side.
-    #[error("one garment found, not two side by side: {0}; give the front and back as two photos")]
+    /// Fewer than two garments were found side by side or one above the other.
+    #[error("one garment found, not two side by side or one above the other: {0}; give the front and back as two photos")]
     One(String),
-    /// The two garments' boxes overlap from left to right.
-    #[error("the two garments overlap from left to right (columns {0}-{1} and {2}-{3}): no straight cut parts them; crop them into two photos")]
-    Overlap(u32, u32, u32, u32),
+    /// The two garments' boxes overlap from left to right (from top to
+    /// bottom where `stacked`): the two spans, exclusive ends.
+    #[error("the two garments overlap {}: no straight cut parts them; crop them into two photos", overlap_words(*.stacked, *.first, *.second))]
+    Overlap {
+        /// One above the other: the spans are rows, not columns.
+        stacked: bool,
+        /// The first (left or top) garment's span.
+        first: (u32, u32),
+        /// The second garment's span.
+        second: (u32, u32),
+    },
     /// The image could not be segmented at all.
     #[error(transparent)]
     Segment(#[from] crate::SegmentError),
@@ -54,10 +74,33 @@ impl Found {
         (area > 0).then_some(Found { area, x, y })
     }
 
-    /// Whether most of this one's columns are `other`'s too.
+    /// Whether most of this one's columns and most of its rows are
+    /// `other`'s too: its shadow or halo, not a garment beside it or above it.
     fn lies_over(&self, other: &Found) -> bool {
-        let common = self.x.1.min(other.x.1).saturating_sub(self.x.0.max(other.x.0));
-        common as f32 > 0.5 * (self.x.1 - self.x.0).min(other.x.1 - other.x.0) as f32
+        [(self.x, other.x), (self.y, other.y)].iter().all(|&(a, b)| shared(a, b) as f32 > 0.5 * len(a).min(len(b)) as f32)
+    }
+
+    /// Whether it fills more than [`MAX_BOX_FILL`] of its box (holes
+    /// filled, as every candidate mask is): a banner or a frame's inner
+    /// ground, not a garment.
+    fn is_panel(&self) -> bool {
+        self.area as f32 > MAX_BOX_FILL * (len(self.x) * len(self.y)) as f32
+    }
+
+    /// Its box's width over height.
+    fn aspect(&self) -> f32 {
+        len(self.x) as f32 / len(self.y) as f32
+    }
+
+    /// Whether its box and `other`'s are of like shape ([`MAX_ASPECT_RATIO`]).
+    fn like_shaped(&self, other: &Found) -> bool {
+        let (a, b) = (self.aspect(), other.aspect());
+        a.max(b) / a.min(b) <= MAX_ASPECT_RATIO
+    }
+
+    /// The same box with rows and columns swapped.
+    fn transposed(self) -> Found {
+        Found { x: self.y, y: self.x, ..self }
     }
 
     /// The box grown by [`CROP_MARGIN`], within columns `x0..x1` and rows `0..h`.
@@ -70,15 +113,42 @@ impl Found {
 /// Where a side-by-side image is cut, and what each photo keeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Pair {
-    /// The cut: every column left of it belongs to the left photo.
+    /// The cut: every column left of it belongs to the left photo (every
+    /// row above it to the top photo, where `stacked`).
     pub cut: u32,
-    /// The left and the right photo (`x0, y0, x1, y1`, exclusive ends):
-    /// each garment's box grown by [`CROP_MARGIN`] within its side of the
-    /// cut, then both given the rows of both and the wider one's width
-    /// where their side has room. A frame or banner around both garments
-    /// mostly stays outside: a half cut through a frame would have it on
-    /// three sides only.
+    /// The left and the right photo, or the top and the bottom one (`x0,
+    /// y0, x1, y1`, exclusive ends): each garment's box grown by
+    /// [`CROP_MARGIN`] within its side of the cut, then both given the rows
+    /// of both and the wider one's width where their side has room (the
+    /// columns of both and the taller one's height, stacked). A frame or
+    /// banner around both garments mostly stays outside: a half cut through
+    /// a frame would have it on three sides only.
     pub photos: [(u32, u32, u32, u32); 2],
+    /// The garments lie one above the other, not side by side.
+    pub stacked: bool,
+}
+
+impl Pair {
+    /// The same pair with rows and columns swapped.
+    fn transposed(self) -> Pair {
+        Pair { photos: self.photos.map(|(x0, y0, x1, y1)| (y0, x0, y1, x1)), stacked: !self.stacked, ..self }
+    }
+}
+
+/// Pixels that the spans `a` and `b` (exclusive ends) have in common.
+fn shared(a: (u32, u32), b: (u32, u32)) -> u32 {
+    a.1.min(b.1).saturating_sub(a.0.max(b.0))
+}
+
+/// Pixels in the span `a`.
+fn len(a: (u32, u32)) -> u32 {
+    a.1 - a.0
+}
+
+/// How [`PairError::Overlap`] names the two spans.
+fn overlap_words(stacked: bool, (a0, a1): (u32, u32), (b0, b1): (u32, u32)) -> String {
+    let (way, spans) = if stacked { ("from top to bottom", "rows") } else { ("from left to right", "columns") };
+    format!("{way} ({spans} {a0}-{a1} and {b0}-{b1})")
 }
 
 /// Margin around each garment kept in its photo, a share of the
@@ -89,16 +159,20 @@ pub const CROP_MARGIN: f32 = 0.1;
 /// and lay over it instead (its soft shadow, its halo).
 const ROUNDS: usize = 3;
 
-/// Where `image`, showing two garments side by side, is cut into two
-/// photos. The garments are the two largest opaque regions of `alpha` (a
-/// cut-out's alpha channel, the image's size), or else segmented: the
-/// first as [`crate::garment_mask`] finds it, the second once the first is
-/// painted over with the ground beside it, as the first of its
-/// [`garment_candidates`] that does not lie over the first (painted over
-/// in turn where none is clear of it: its shadow). Where a soft shadow
-/// joins the two into one preferred mask, the other candidates (shadows
-/// crossed) are tried as the first garment, in their order. Where none
-/// gives a pair, the image is refused for the preferred mask's reason.
+/// Where `image`, showing two garments side by side or one above the
+/// other, is cut into two photos. The garments are the two largest opaque
+/// regions of `alpha` (a cut-out's alpha channel, the image's size), or
+/// else segmented: the first as [`crate::garment_mask`] finds it, the
+/// second once the first is painted over with the ground beside it, as the
+/// first of its [`garment_candidates`] that does not lie over the first
+/// (painted over in turn where none is clear of it: its shadow). A
+/// candidate that fills its box (a banner, a frame's inner ground) is no
+/// garment. Where a soft shadow joins the two into one preferred mask, the
+/// other candidates (shadows crossed) that hold at least a fifth of
+/// its area are tried as the first garment, in their order. The two must
+/// be of like size ([`MIN_SECOND_AREA`]) and shape ([`MAX_ASPECT_RATIO`]).
+/// Where none gives a pair, the image is refused for the preferred mask's
+/// reason.
 pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
     let (w, h) = image.dimensions();
     if let Some(a) = alpha {
@@ -108,10 +182,18 @@ pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptio
         let first = Found::of(&first, w).ok_or(crate::SegmentError::Empty)?;
         return side_by_side(first, regions::largest_component(&rest, w, h).and_then(|m| Found::of(&m, w)), w, h);
     }
-    let mut refusal = None;
+    let (mut refusal, mut preferred_area) = (None, None);
     for candidate in garment_candidates(image, opts)? {
         let mask = bools(&candidate.mask);
         let first = Found::of(&mask, w).ok_or(crate::SegmentError::Empty)?;
+        if first.is_panel() {
+            refusal = refusal.or(Some(PairError::One("what was found fills its box: a banner or a panel, not a garment".into())));
+            continue;
+        }
+        // The share is of the preferred mask that is not a panel.
+        if (first.area as f32) < MIN_FIRST_SHARE * *preferred_area.get_or_insert(first.area) as f32 {
+            continue;
+        }
         match beside(image, &first, mask, opts).and_then(|second| side_by_side(first, second, w, h)) {
             Ok(pair) => return Ok(pair),
             // The preferred mask's refusal is the one told.
@@ -128,7 +210,7 @@ fn bools(mask: &GrayImage) -> Vec<bool> {
 
 /// The garment beside `first` (found as `over`) in `image`: `over` painted
 /// over, the first of the painted image's candidates clear of `first`'s
-/// columns; none where nothing is found.
+/// box, not a panel and of like shape; none where nothing is found.
 fn beside(image: &RgbImage, first: &Found, mut over: Vec<bool>, opts: &SegmentOptions) -> Result<Option<Found>, PairError> {
     let (w, h) = image.dimensions();
     let (mut painted, mut last) = (image.clone(), None);
@@ -140,7 +222,7 @@ fn beside(image: &RgbImage, first: &Found, mut over: Vec<bool>, opts: &SegmentOp
             Err(e) => return Err(PairError::One(format!("beside it, {e}"))),
         };
         let found: Vec<(Option<Found>, Vec<bool>)> = candidates.iter().map(|c| bools(&c.mask)).map(|m| (Found::of(&m, w), m)).collect();
-        if let Some(clear) = found.iter().find_map(|(f, _)| f.filter(|f| !f.lies_over(first))) {
+        if let Some(clear) = found.iter().find_map(|(f, _)| f.filter(|f| !f.lies_over(first) && !f.is_panel() && f.like_shaped(first))) {
             return Ok(Some(clear));
         }
         // None is clear of it: the preferred one is painted over in turn.
@@ -149,25 +231,39 @@ fn beside(image: &RgbImage, first: &Found, mut over: Vec<bool>, opts: &SegmentOp
             break;
         }
     }
-    Ok(last)
+    Ok(last.filter(|f| !f.is_panel()))
 }
 
 /// The pair the `first` garment found and the `second` one beside it
 /// make in a `w` x `h` image, or why they are not one.
 fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<Pair, PairError> {
     let second = second.ok_or_else(|| PairError::One("nothing beside it".into()))?;
-    if (second.area as f32) < MIN_SECOND_AREA * first.area as f32 {
-        let share = 100.0 * second.area as f32 / first.area as f32;
-        return Err(PairError::One(format!("the largest thing beside it has {share:.0}% of its area")));
+    let share = second.area.min(first.area) as f32 / second.area.max(first.area) as f32;
+    if share < MIN_SECOND_AREA {
+        let whose = if second.area <= first.area { "the largest thing beside it has" } else { "it has" };
+        return Err(PairError::One(format!("{whose} {:.0}% of the other's area", 100.0 * share)));
     }
-    let common = first.y.1.min(second.y.1).saturating_sub(first.y.0.max(second.y.0));
-    let shorter = (first.y.1 - first.y.0).min(second.y.1 - second.y.0);
-    if (common as f32) < MIN_ROW_OVERLAP * shorter as f32 {
-        return Err(PairError::One("the largest thing beside it lies above or below it".into()));
+    if !first.like_shaped(&second) {
+        let (a, b) = (first.aspect(), second.aspect());
+        return Err(PairError::One(format!("the largest thing beside it has another shape (its box's width over height is {b:.1}, against {a:.1})")));
     }
+    let level = |a: Found, b: Found| shared(a.y, b.y) as f32 >= MIN_SHARED_SPAN * len(a.y).min(len(b.y)) as f32;
+    if level(first, second) {
+        cut_between(first, second, w, h, false)
+    } else if level(first.transposed(), second.transposed()) {
+        cut_between(first.transposed(), second.transposed(), h, w, true)
+    } else {
+        Err(PairError::One("the largest thing beside it lies neither level with it nor above or below it".into()))
+    }
+}
+
+/// The cut between two garments side by side in a `w` x `h` image; the
+/// pair transposed back where the garments and image come `stacked`
+/// (transposed: one above the other).
+fn cut_between(first: Found, second: Found, w: u32, h: u32, stacked: bool) -> Result<Pair, PairError> {
     let (left, right) = if second.x.0 + second.x.1 >= first.x.0 + first.x.1 { (first, second) } else { (second, first) };
     if left.x.1 > right.x.0 {
-        return Err(PairError::Overlap(left.x.0, left.x.1, right.x.0, right.x.1));
+        return Err(PairError::Overlap { stacked, first: left.x, second: right.x });
     }
     let cut = (left.x.1 + right.x.0) / 2;
     let (l, r) = (left.grown(0, cut, h), right.grown(cut, w, h));
@@ -179,7 +275,8 @@ fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<P
         (x0, (x0 + wide).min(hi))
     };
     let ((lx0, lx1), (rx0, rx1)) = (widened((l.0, l.2), 0, cut), widened((r.0, r.2), cut, w));
-    Ok(Pair { cut, photos: [(lx0, y0, lx1, y1), (rx0, y0, rx1, y1)] })
+    let pair = Pair { cut, photos: [(lx0, y0, lx1, y1), (rx0, y0, rx1, y1)], stacked: false };
+    Ok(if stacked { pair.transposed() } else { pair })
 }
 
 /// `image` with the pixels of the row-major `mask` painted over, along
@@ -216,20 +313,47 @@ mod tests {
     use super::*;
     use image::Rgb;
 
-    /// A `w` x 100 white image with dark rectangles at the column ranges
+    /// Whether `(x, y)` is in a T shape (a garment, not a panel) whose box
+    /// is columns `c` and rows `r`: its bar the top third, its stem the
+    /// middle half of the columns.
+    fn in_t(x: u32, y: u32, c: (u32, u32), r: (u32, u32)) -> bool {
+        let q = (c.1 - c.0) / 4;
+        (r.0..r.1).contains(&y) && (c.0..c.1).contains(&x) && (y < r.0 + (r.1 - r.0) / 3 || (c.0 + q..c.1 - q).contains(&x))
+    }
+
+    /// A `w` x 100 white image with dark T shapes at the column ranges
     /// given (rows 20-80).
     fn blocks(w: u32, cols: &[(u32, u32)]) -> RgbImage {
-        RgbImage::from_fn(w, 100, |x, y| if (20..80).contains(&y) && cols.iter().any(|c| (c.0..c.1).contains(&x)) { Rgb([40, 40, 90]) } else { Rgb([255; 3]) })
+        RgbImage::from_fn(w, 100, |x, y| if cols.iter().any(|&c| in_t(x, y, c, (20, 80))) { Rgb([40, 40, 90]) } else { Rgb([255; 3]) })
     }
 
     #[test]
     fn two_garments_side_by_side_are_cut_down_the_middle_of_the_gap() {
         let opts = SegmentOptions::default();
-        assert_eq!(pair_cut(&blocks(240, &[(20, 100), (140, 220)]), None, &opts).unwrap(), Pair { cut: 120, photos: [(12, 12, 108, 88), (132, 12, 228, 88)] });
+        assert_eq!(pair_cut(&blocks(240, &[(20, 100), (140, 220)]), None, &opts).unwrap(), Pair { cut: 120, photos: [(12, 12, 108, 88), (132, 12, 228, 88)], stacked: false });
         // The larger one on the right, the gap off-centre.
         // Both photos get the wider one's width where their side has room.
         let uneven = pair_cut(&blocks(300, &[(40, 110), (150, 280)]), None, &opts).unwrap();
-        assert_eq!(uneven, Pair { cut: 130, photos: [(0, 7, 130, 93), (137, 7, 293, 93)] });
+        assert_eq!(uneven, Pair { cut: 130, photos: [(0, 7, 130, 93), (137, 7, 293, 93)], stacked: false });
+    }
+
+    #[test]
+    fn two_garments_one_above_the_other_are_cut_across_the_gap() {
+        let opts = SegmentOptions::default();
+        // The uneven pair above, turned so that the garments lie one above the other.
+        let side = blocks(300, &[(40, 110), (150, 280)]);
+        let stacked = RgbImage::from_fn(100, 300, |x, y| *side.get_pixel(y, x));
+        let pair = pair_cut(&stacked, None, &opts).unwrap();
+        assert_eq!(pair, Pair { cut: 130, photos: [(7, 0, 93, 130), (7, 137, 93, 293)], stacked: true });
+        // Apart, but their boxes overlap from top to bottom: the top one's
+        // leg (columns 60-100) reaches down beside the bottom one's shoulder.
+        let over = RgbImage::from_fn(240, 300, |x, y| {
+            let top = (60..180).contains(&x) && (20..120).contains(&y) || (60..100).contains(&x) && (120..200).contains(&y);
+            let bottom = (110..180).contains(&x) && (130..280).contains(&y) || (60..180).contains(&x) && (210..280).contains(&y);
+            if top || bottom { Rgb([40, 40, 90]) } else { Rgb([255; 3]) }
+        });
+        let err = pair_cut(&over, None, &opts).unwrap_err();
+        assert!(err.to_string().contains("from top to bottom (rows"), "{err}");
     }
 
     #[test]
@@ -237,8 +361,25 @@ mod tests {
         let opts = SegmentOptions::default();
         let one = pair_cut(&blocks(240, &[(60, 180)]), None, &opts).unwrap_err();
         assert!(matches!(one, PairError::One(_)), "{one}");
+        // A banner below it is no second garment: it fills its box (a panel),
+        // or, notched, has another shape.
+        let t = blocks(240, &[(60, 180)]);
+        let banner = |notch: bool| {
+            let cut = move |x: u32, y: u32| notch && (80..160).contains(&x) && y < 91;
+            RgbImage::from_fn(240, 100, |x, y| if (10..230).contains(&x) && (85..97).contains(&y) && !cut(x, y) { Rgb([210, 30, 40]) } else { *t.get_pixel(x, y) })
+        };
+        let err = pair_cut(&banner(false), None, &opts).unwrap_err();
+        assert!(matches!(err, PairError::One(_)), "{err}");
+        let err = pair_cut(&banner(true), None, &opts).unwrap_err();
+        assert!(matches!(err, PairError::One(_)), "{err}");
+        let strip = Found { area: 2400, x: (10, 230), y: (85, 97) };
+        let t = Found { area: 4800, x: (60, 180), y: (20, 80) };
+        assert!(side_by_side(t, Some(strip), 240, 100).unwrap_err().to_string().contains("another shape"));
         let tag = pair_cut(&blocks(240, &[(20, 140), (180, 200)]), None, &opts).unwrap_err();
-        assert!(tag.to_string().contains("% of its area"), "{tag}");
+        assert!(tag.to_string().contains("% of the other's area"), "{tag}");
+        // Nor is a garment beside a logo taken for the first garment.
+        let (logo, shirt) = (Found { area: 2000, x: (20, 72), y: (19, 72) }, Found { area: 71000, x: (40, 460), y: (190, 460) });
+        assert!(side_by_side(logo, Some(shirt), 500, 500).unwrap_err().to_string().contains("it has 3% of the other's area"));
         // Touching: one garment as wide as both.
         assert!(matches!(pair_cut(&blocks(240, &[(20, 120), (120, 220)]), None, &opts), Err(PairError::One(_))));
     }
@@ -251,9 +392,9 @@ mod tests {
             let (dx, dy) = ((x0 - x).max(x - (x0 + 89)).max(0), (28 - y).max(y - 97).max(0));
             (1.0 - ((dx * dx + dy * dy) as f32).sqrt() / 12.0).max(0.0)
         };
-        let img = RgbImage::from_fn(300, 120, |x, y| match (x, y) {
-            (30..120 | 170..260, 20..90) => Rgb([40, 40, 90]),
-            _ => Rgb([(255.0 - 30.0 * shade(x as i32, y as i32, 70).max(shade(x as i32, y as i32, 210))).round() as u8; 3]),
+        let img = RgbImage::from_fn(300, 120, |x, y| match [(30, 120), (170, 260)].iter().any(|&c| in_t(x, y, c, (20, 90))) {
+            true => Rgb([40, 40, 90]),
+            false => Rgb([(255.0 - 30.0 * shade(x as i32, y as i32, 70).max(shade(x as i32, y as i32, 210))).round() as u8; 3]),
         });
         let pair = pair_cut(&img, None, &SegmentOptions::default()).unwrap();
         assert!((120..170).contains(&pair.cut), "{pair:?}");

@@ -49,6 +49,11 @@ pub struct Draws {
     pub shadow: Option<((i32, i32), f32)>,
     /// Garment size as a share of the inner area's shorter side.
     pub scale: f32,
+    /// Where the photo landed: its point `(x, y)` (pixel centres at
+    /// halves) is at `(zoom * x + shift.0, zoom * y + shift.1)` in the composite.
+    pub zoom: f32,
+    /// See [`Draws::zoom`].
+    pub shift: (f32, f32),
     /// JPEG quality of the re-encode.
     pub jpeg_quality: u8,
 }
@@ -189,7 +194,7 @@ pub fn composite(photo: &RgbImage, mask: &GrayImage, kind: Kind, seed: u64, size
     let jpeg_quality = rng.range(70.0, 93.0) as u8;
     let image = jpeg_round_trip(&image, jpeg_quality);
     let mask = GrayImage::from_fn(size, size, |x, y| Luma([if alpha.get_pixel(x, y)[0] > 127 { 255 } else { 0 }]));
-    Composite { image, mask, draws: Draws { kind, seed, frame, banner, ground, shadow, scale, jpeg_quality } }
+    Composite { image, mask, draws: Draws { kind, seed, frame, banner, ground, shadow, scale, zoom: k, shift: (ox - k * bx0 as f32, oy - k * by0 as f32), jpeg_quality } }
 }
 
 fn lerp(a: u8, b: u8, t: f32) -> u8 {
@@ -320,6 +325,13 @@ mod tests {
             let (x0, y0, x1, y1) = bounds(&a.mask);
             let fill = area / ((x1 - x0) * (y1 - y0)) as f32;
             assert!((fill - 0.875).abs() < 0.04, "{kind:?}: fill {fill}");
+            // The photo's garment box lands where `zoom` and `shift` say.
+            let (px0, py0, px1, py1) = bounds(&mask);
+            let at = |v: u32, shift: f32| a.draws.zoom * v as f32 + shift;
+            let (ex, ey) = (a.draws.shift.0, a.draws.shift.1);
+            for (want, got) in [(x0, at(px0, ex)), (y0, at(py0, ey)), (x1, at(px1, ex)), (y1, at(py1, ey))] {
+                assert!((want as f32 - got).abs() <= 1.0, "{kind:?}: box edge {want} placed at {got}");
+            }
             // Inside the true mask the colour is the garment's (JPEG aside).
             let inner = a.image.get_pixel((x0 + x1) / 2, (y0 + y1) / 3);
             assert!(inner[2] > 120 && inner[0] < 70, "{kind:?}: {inner:?}");

@@ -1,5 +1,6 @@
-//! One image with the front and the back side by side, as many listings
-//! show a garment: cut into the two photos a fit needs.
+//! One image with the front and the back side by side (or one above the
+//! other), as many listings show a garment: cut into the two photos a fit
+//! needs.
 
 use std::path::Path;
 
@@ -9,9 +10,10 @@ use cloth2tex_segment::{pair_cut, SegmentOptions};
 use crate::{Error, Photo};
 
 /// The front and back photos of the image at `path`, which shows both
-/// side by side: cut apart where [`cloth2tex_segment::pair_cut`] finds
-/// the gap between the two garments, each photo cropped around its
-/// garment. The front is the left one (`back_left`: the right one). A
+/// side by side or one above the other: cut apart where
+/// [`cloth2tex_segment::pair_cut`] finds the gap between the two garments,
+/// each photo cropped around its garment. The front is the left or top
+/// one (`back_left`: the right or bottom one). A
 /// cut-out's alpha channel finds the garments where it has one. Where the
 /// image was cut (and any warning of reading it) is told when the front
 /// photo is read, and so lands in the fit's report.
@@ -25,7 +27,10 @@ pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool) -> Result<[P
     let [left, right] = pair.photos.map(|(x0, y0, x1, y1)| image.crop_imm(x0, y0, x1 - x0, y1 - y0));
     let name = |side: &str| format!("{} ({side})", path.display());
     let (front, back) = if back_left { (right, left) } else { (left, right) };
-    let sides = if back_left { ["right", "left"] } else { ["left", "right"] };
-    notes.push(format!("{}: front and back side by side, cut at column {}: the front is the {} one", path.display(), pair.cut, sides[0]));
+    let (layout, line, mut sides) = if pair.stacked { ("one above the other", "row", ["top", "bottom"]) } else { ("side by side", "column", ["left", "right"]) };
+    if back_left {
+        sides.reverse();
+    }
+    notes.push(format!("{}: front and back {layout}, cut at {line} {}: the front is the {} one", path.display(), pair.cut, sides[0]));
     Ok([Photo::from_image(front, name(sides[0])).with_notes(notes), Photo::from_image(back, name(sides[1]))])
 }

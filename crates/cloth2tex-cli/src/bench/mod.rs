@@ -55,6 +55,9 @@ pub enum BenchCommand {
         /// The catalog and its composites.
         #[command(flatten)]
         set: CompositeArgs,
+        /// Join the front above the back instead.
+        #[arg(long)]
+        stacked: bool,
         /// Keep each joined image under this folder, its cut drawn in red and the two photos in green.
         #[arg(long)]
         keep: Option<std::path::PathBuf>,
@@ -277,8 +280,8 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
-        BenchCommand::Pair { set, keep, json } => {
-            let rows = pair::run(&set.catalog, set.per_pair, set.seed, keep.as_deref(), |r| {
+        BenchCommand::Pair { set, stacked, keep, json } => {
+            let rows = pair::run(&set.catalog, set.per_pair, set.seed, stacked, keep.as_deref(), |r| {
                 if !json {
                     let cut = match &r.cut {
                         Ok(c) => format!("cut at {c:>4}, {:>4} pixels misplaced, mask IoU {:.3} {:.3}", r.misplaced, r.mask_iou[0], r.mask_iou[1]),

@@ -1,5 +1,6 @@
 //! `cloth2tex bench pair`: each catalog pair's front and back joined side
-//! by side into one image, as many listings show them, as it is (white)
+//! by side (or one above the other) into one image, as many listings show
+//! them, as it is (white)
 //! and composited onto marketplace-style backgrounds; the image cut in two
 //! ([`pair_cut`]) and each photo's automatic mask scored against the
 //! hand-made one.
@@ -38,25 +39,42 @@ pub struct Row {
     pub seconds: f64,
 }
 
-/// `left` and `right` side by side on one canvas of `ground`, top-aligned.
-fn joined<P: image::Pixel<Subpixel = u8>>(left: &image::ImageBuffer<P, Vec<u8>>, right: &image::ImageBuffer<P, Vec<u8>>, ground: P) -> image::ImageBuffer<P, Vec<u8>> {
-    let mut out = image::ImageBuffer::from_pixel(left.width() + right.width(), left.height().max(right.height()), ground);
-    imageops::replace(&mut out, left, 0, 0);
-    imageops::replace(&mut out, right, left.width() as i64, 0);
+/// `first` and `second` side by side on one canvas of `ground`,
+/// top-aligned (`stacked`: one above the other, left-aligned).
+fn joined<P: image::Pixel<Subpixel = u8>>(first: &image::ImageBuffer<P, Vec<u8>>, second: &image::ImageBuffer<P, Vec<u8>>, ground: P, stacked: bool) -> image::ImageBuffer<P, Vec<u8>> {
+    let (w, h) = if stacked { (first.width().max(second.width()), first.height() + second.height()) } else { (first.width() + second.width(), first.height().max(second.height())) };
+    let mut out = image::ImageBuffer::from_pixel(w, h, ground);
+    imageops::replace(&mut out, first, 0, 0);
+    let (x, y) = if stacked { (0, first.height()) } else { (first.width(), 0) };
+    imageops::replace(&mut out, second, x as i64, y as i64);
     out
 }
 
+/// The coordinate across which the garments are laid out: the column,
+/// or the row where `stacked`.
+fn along<T>(x: T, y: T, stacked: bool) -> T {
+    if stacked {
+        y
+    } else {
+        x
+    }
+}
+
 /// Scores one joined image with its joined hand-made mask, the front
-/// left; with `keep`, saves the image there with the cut drawn in red
-/// and the two photos' boxes in green.
-fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_width: u32, template: &Template, fitter: &Fitter, keep: Option<&Path>) -> Result<Row> {
+/// left (top, `stacked`) of `front_edge`; with `keep`, saves the image
+/// there with the cut drawn in red and the two photos' boxes in green.
+fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_edge: u32, stacked: bool, template: &Template, fitter: &Fitter, keep: Option<&Path>) -> Result<Row> {
     let start = Instant::now();
     let found = pair_cut(image, None, &SegmentOptions::default()).map_err(|e| e.to_string());
     let seconds = start.elapsed().as_secs_f64();
     if let Some(dir) = keep {
         let mut shown = image.clone();
         if let Ok(p) = &found {
-            (0..shown.height()).for_each(|y| shown.put_pixel(p.cut, y, image::Rgb([255, 0, 0])));
+            let red = image::Rgb([255, 0, 0]);
+            match p.stacked {
+                true => (0..shown.width()).for_each(|x| shown.put_pixel(x, p.cut, red)),
+                false => (0..shown.height()).for_each(|y| shown.put_pixel(p.cut, y, red)),
+            }
             for &(x0, y0, x1, y1) in &p.photos {
                 let green = image::Rgb([0, 170, 0]);
                 (x0..x1).for_each(|x| [y0, y1 - 1].iter().for_each(|&y| shown.put_pixel(x, y, green)));
@@ -66,19 +84,21 @@ fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_wi
         std::fs::create_dir_all(dir)?;
         shown.save(dir.join(format!("{}_{kind}.jpg", pair.replace('/', "_"))))?;
     }
-    // Which garment a truth pixel belongs to: the front's lie left of its photo's edge.
+    // Which garment a truth pixel belongs to: the front's lie before its photo's edge.
+    let front = |x: u32, y: u32| along(x, y, stacked) < front_edge;
     let (mut misplaced, mut mask_iou_pair) = (0, [0.0; 2]);
     if let Ok(p) = &found {
-        misplaced = truth.enumerate_pixels().filter(|(x, _, v)| v[0] > 127 && ((*x < front_width) != (*x < p.cut))).count();
+        // A cut across the other way is wrong too: every garment pixel is then misplaced on one side.
+        misplaced = truth.enumerate_pixels().filter(|(x, y, v)| v[0] > 127 && (front(*x, *y) != (along(*x, *y, p.stacked) < p.cut) || p.stacked != stacked)).count();
         let views: Vec<Option<(View, GrayImage)>> = p
             .photos
             .iter()
             .zip([true, false])
-            .map(|(&(x0, y0, x1, y1), front)| {
+            .map(|(&(x0, y0, x1, y1), is_front)| {
                 let photo = image.view(x0, y0, x1 - x0, y1 - y0).to_image();
                 let own = GrayImage::from_fn(x1 - x0, y1 - y0, |x, y| {
                     let v = truth.get_pixel(x0 + x, y0 + y)[0];
-                    image::Luma([if (x0 + x < front_width) == front { v } else { 0 }])
+                    image::Luma([if front(x0 + x, y0 + y) == is_front { v } else { 0 }])
                 });
                 View::from_image(photo.into(), Path::new(pair), None, &mut |_| {}).ok().map(|v| (v, own))
             })
@@ -94,9 +114,10 @@ fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_wi
 
 /// Runs the joined catalog pairs of `root` and `per_pair` composites of
 /// each (the background kinds in turn, seeds drawn from `seed`), then each
-/// front photo alone and its composites alike (to be refused); `keep`
-/// receives each image with its cut drawn.
-pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
+/// front photo alone and its composites alike (to be refused); `stacked`
+/// joins the front above the back; `keep` receives each image with its
+/// cut drawn.
+pub fn run(root: &Path, per_pair: usize, seed: u64, stacked: bool, keep: Option<&Path>, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
     // Masks are scored in the photos' frame: no levelling.
     let fitter = Fitter::new(FitConfig { level: false, ..Default::default() });
     let mut rows = Vec::new();
@@ -104,48 +125,31 @@ pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, mut eac
         let template = Template::builtin(&library::spec(&category)?.name, &BuildOptions::default())?;
         let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
         let [front, back] = [truth(&dir, "front")?, truth(&dir, "back")?];
-        let image = joined(&front.image, &back.image, image::Rgb([255; 3]));
-        let mask = joined(&front.truth, &back.truth, image::Luma([0]));
+        let image = joined(&front.image, &back.image, image::Rgb([255; 3]), stacked);
+        let mask = joined(&front.truth, &back.truth, image::Luma([0]), stacked);
         for (single, (image, mask)) in [(false, (&image, &mask)), (true, (&front.image, &front.truth))] {
             let mut run_one = |kind: String, image: &RgbImage, mask: &GrayImage, edge: u32| -> Result<()> {
                 let name = if single { format!("single-{kind}") } else { kind };
-                let row = Row { single, ..score(&pair, name, image, mask, edge, &template, &fitter, keep)? };
+                let row = Row { single, ..score(&pair, name, image, mask, edge, stacked, &template, &fitter, keep)? };
                 each(&row);
                 rows.push(row);
                 Ok(())
             };
-            run_one("catalog".into(), image, mask, if single { image.width() } else { front.image.width() })?;
+            // Where the front's photo ends in the joined image (all of it, for a front alone).
+            let (w, h) = if single { image.dimensions() } else { front.image.dimensions() };
+            let front_edge = along(w, h, stacked);
+            run_one("catalog".into(), image, mask, front_edge)?;
             for k in 0..per_pair {
                 let kind = Kind::ALL[(index + k) % Kind::ALL.len()];
                 let s = seed.wrapping_mul(1_000_003).wrapping_add((index * 64 + k) as u64);
-                let c = composite(image, mask, kind, s, image.width());
-                // The composite scales the joined garments as one: the front's photo edge moves with them.
-                let edge = if single { c.image.width() } else { column_between(&c.mask) };
+                let c = composite(image, mask, kind, s, image.width().max(image.height()));
+                // The composite places the joined garments as one: the front's photo edge moves with them.
+                let d = &c.draws;
+                let edge = (d.zoom * front_edge as f32 + along(d.shift.0, d.shift.1, stacked)).round().max(0.0) as u32;
                 let name = serde_json::to_value(kind)?.as_str().unwrap_or("composite").to_string();
                 run_one(format!("{name}-{k}"), &c.image, &c.mask, edge)?;
             }
         }
     }
     Ok(rows)
-}
-
-/// The middle of the widest run of empty columns inside `mask`'s box:
-/// where the front's garment ends and the back's begins.
-fn column_between(mask: &GrayImage) -> u32 {
-    let full: Vec<bool> = (0..mask.width()).map(|x| (0..mask.height()).any(|y| mask.get_pixel(x, y)[0] > 127)).collect();
-    let (first, last) = (full.iter().position(|&f| f).unwrap_or(0), full.iter().rposition(|&f| f).unwrap_or(0));
-    let (mut best, mut run_start) = ((0, first), None);
-    for x in first..=last {
-        match (full[x], run_start) {
-            (false, None) => run_start = Some(x),
-            (true, Some(s)) => {
-                if x - s > best.0 {
-                    best = (x - s, (s + x) / 2);
-                }
-                run_start = None;
-            }
-            _ => {}
-        }
-    }
-    best.1 as u32
 }
