@@ -77,7 +77,7 @@ impl Found {
     /// Whether most of this one's columns and most of its rows are
     /// `other`'s too: its shadow or halo, not a garment beside it or above it.
     fn lies_over(&self, other: &Found) -> bool {
-        [(self.x, other.x), (self.y, other.y)].iter().all(|&(a, b)| shared(a, b) as f32 > 0.5 * len(a).min(len(b)) as f32)
+        common_share(self.x, other.x) > 0.5 && common_share(self.y, other.y) > 0.5
     }
 
     /// Whether it fills more than [`MAX_BOX_FILL`] of its box (holes
@@ -135,9 +135,10 @@ impl Pair {
     }
 }
 
-/// Pixels that the spans `a` and `b` (exclusive ends) have in common.
-fn shared(a: (u32, u32), b: (u32, u32)) -> u32 {
-    a.1.min(b.1).saturating_sub(a.0.max(b.0))
+/// The share of the shorter of the spans `a` and `b` (exclusive ends,
+/// neither empty) that the two have in common.
+fn common_share(a: (u32, u32), b: (u32, u32)) -> f32 {
+    a.1.min(b.1).saturating_sub(a.0.max(b.0)) as f32 / len(a).min(len(b)) as f32
 }
 
 /// Pixels in the span `a`.
@@ -247,10 +248,9 @@ fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<P
         let (a, b) = (first.aspect(), second.aspect());
         return Err(PairError::One(format!("the largest thing beside it has another shape (its box's width over height is {b:.1}, against {a:.1})")));
     }
-    let level = |a: Found, b: Found| shared(a.y, b.y) as f32 >= MIN_SHARED_SPAN * len(a.y).min(len(b.y)) as f32;
-    if level(first, second) {
+    if common_share(first.y, second.y) >= MIN_SHARED_SPAN {
         cut_between(first, second, w, h, false)
-    } else if level(first.transposed(), second.transposed()) {
+    } else if common_share(first.x, second.x) >= MIN_SHARED_SPAN {
         cut_between(first.transposed(), second.transposed(), h, w, true)
     } else {
         Err(PairError::One("the largest thing beside it lies neither level with it nor above or below it".into()))
