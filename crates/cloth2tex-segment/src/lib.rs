@@ -12,7 +12,7 @@ mod regions;
 use image::{GrayImage, Luma, RgbImage};
 
 pub use background::{border_colour, median_colour, Background};
-pub use pair::{pair_cut, Pair, PairError, CROP_MARGIN, MAX_ASPECT_RATIO, MIN_SECOND_AREA, MIN_SHARED_SPAN};
+pub use pair::{pair_cut, Pair, PairError, CROP_MARGIN, MAX_ASPECT_RATIO, MAX_BOX_OVERLAP, MIN_SECOND_AREA, MIN_SHARED_SPAN};
 pub use regions::connected_regions;
 
 /// A mask that fills more of its (large) box than this is a panel, not a

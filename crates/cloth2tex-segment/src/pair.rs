@@ -27,6 +27,12 @@ const MIN_FIRST_SHARE: f32 = 0.2;
 /// garment have boxes of like shape, a banner beside a garment does not.
 pub const MAX_ASPECT_RATIO: f32 = 2.0;
 
+/// Most that the two garments' boxes may overlap across the cut, a share
+/// of the shorter one's span: where a soft shadow reaches from one to the
+/// other, each mask takes in a few pixels of it (a sweatshirt's hem and
+/// the collar below it, 3-6 of 350-400 rows). The cut runs down the middle.
+pub const MAX_BOX_OVERLAP: f32 = 0.03;
+
 /// How far (pixels) the first garment's mask is grown before it is
 /// painted over: its edge's halo goes with it.
 const ERASE_GROWTH: u32 = 4;
@@ -38,7 +44,8 @@ pub enum PairError {
     #[error("one garment found, not two side by side or one above the other: {0}; give the front and back as two photos")]
     One(String),
     /// The two garments' boxes overlap from left to right (from top to
-    /// bottom where `stacked`): the two spans, exclusive ends.
+    /// bottom where `stacked`) by more than [`MAX_BOX_OVERLAP`]: the two
+    /// spans, exclusive ends.
     #[error("the two garments overlap {}: no straight cut parts them; crop them into two photos", overlap_words(*.stacked, *.first, *.second))]
     Overlap {
         /// One above the other: the spans are rows, not columns.
@@ -171,7 +178,8 @@ const ROUNDS: usize = 3;
 /// garment. Where a soft shadow joins the two into one preferred mask, the
 /// other candidates (shadows crossed) that hold at least a fifth of
 /// its area are tried as the first garment, in their order. The two must
-/// be of like size ([`MIN_SECOND_AREA`]) and shape ([`MAX_ASPECT_RATIO`]).
+/// be of like size ([`MIN_SECOND_AREA`]) and shape ([`MAX_ASPECT_RATIO`]),
+/// and their boxes may overlap across the cut by [`MAX_BOX_OVERLAP`] at most.
 /// Where none gives a pair, the image is refused for the preferred mask's
 /// reason.
 pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
@@ -262,7 +270,7 @@ fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<P
 /// (transposed: one above the other).
 fn cut_between(first: Found, second: Found, w: u32, h: u32, stacked: bool) -> Result<Pair, PairError> {
     let (left, right) = if second.x.0 + second.x.1 >= first.x.0 + first.x.1 { (first, second) } else { (second, first) };
-    if left.x.1 > right.x.0 {
+    if left.x.1.saturating_sub(right.x.0) as f32 > MAX_BOX_OVERLAP * len(left.x).min(len(right.x)) as f32 {
         return Err(PairError::Overlap { stacked, first: left.x, second: right.x });
     }
     let cut = (left.x.1 + right.x.0) / 2;
@@ -354,6 +362,15 @@ mod tests {
         });
         let err = pair_cut(&over, None, &opts).unwrap_err();
         assert!(err.to_string().contains("from top to bottom (rows"), "{err}");
+        // A leg that reaches 3 rows (under 3% of either's height) into the
+        // bottom one's rows, beside its shoulder: cut down the middle.
+        let near = RgbImage::from_fn(240, 300, |x, y| {
+            let top = (60..180).contains(&x) && (20..120).contains(&y) || (60..80).contains(&x) && (120..133).contains(&y);
+            let bottom = (100..180).contains(&x) && (130..180).contains(&y) || (60..180).contains(&x) && (180..250).contains(&y);
+            if top || bottom { Rgb([40, 40, 90]) } else { Rgb([255; 3]) }
+        });
+        let pair = pair_cut(&near, None, &opts).unwrap();
+        assert_eq!((pair.cut, pair.stacked), (131, true), "{pair:?}");
     }
 
     #[test]
