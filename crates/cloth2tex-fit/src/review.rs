@@ -51,7 +51,8 @@ pub const MAX_COVERAGE: f32 = 0.7;
 /// Least of the photo a garment mask must cover.
 pub const MIN_COVERAGE: f32 = 0.01;
 pub use cloth2tex_segment::MAX_BOX_FILL;
-/// ... where its box covers at least this much of the photo.
+/// Least of the photo that the box of a mask filling more than
+/// [`MAX_BOX_FILL`] of it must cover for the mask to count as a panel.
 pub const PANEL_BOX_SHARE: f32 = 0.25;
 /// Most of the mask that may have the background colour.
 pub const MAX_BACKGROUND_SHARE: f32 = 0.6;

@@ -117,7 +117,8 @@ impl Found {
     }
 }
 
-/// Where a side-by-side image is cut, and what each photo keeps.
+/// Where an image of two garments side by side or one above the other is
+/// cut, and what each photo keeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Pair {
     /// The cut: every column left of it belongs to the left photo (every

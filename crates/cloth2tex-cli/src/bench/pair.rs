@@ -1,7 +1,7 @@
 //! `cloth2tex bench pair`: each catalog pair's front and back joined side
 //! by side (or one above the other) into one image, as many listings show
-//! them, as it is (white)
-//! and composited onto marketplace-style backgrounds; the image cut in two
+//! them, as it is (white) and composited onto marketplace-style
+//! backgrounds; the image cut in two
 //! ([`pair_cut`]) and each photo's automatic mask scored against the
 //! hand-made one.
 
