@@ -206,9 +206,9 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
     let side = |name: &str| image::open(rendered.join(name)).unwrap().to_rgba8();
     let (front, back) = (side("front.png"), side("back.png"));
     // The photos at the given corners of a white `w` x `h` ground.
-    let join = |name: &str, w: u32, h: u32, at: [(&image::RgbaImage, u32, u32); 2]| {
+    let join = |name: &str, w: u32, h: u32, at: &[(&image::RgbaImage, u32, u32)]| {
         let mut both = image::RgbImage::from_pixel(w, h, image::Rgb([255; 3]));
-        for (photo, x0, y0) in at {
+        for &(photo, x0, y0) in at {
             for (x, y, p) in photo.enumerate_pixels() {
                 let a = p[3] as f32 / 255.0;
                 both.put_pixel(x0 + x, y0 + y, image::Rgb(std::array::from_fn(|c| (p[c] as f32 * a + 255.0 * (1.0 - a)).round() as u8)));
@@ -217,9 +217,9 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
         both.save(dir.join(name)).unwrap();
         dir.join(name)
     };
-    let joined = join("both.png", 512, 256, [(&front, 0, 0), (&back, 256, 0)]);
+    let joined = join("both.png", 512, 256, &[(&front, 0, 0), (&back, 256, 0)]);
     // The back above the front, for the batch below.
-    join("stacked.png", 256, 512, [(&back, 0, 0), (&front, 0, 256)]);
+    join("stacked.png", 256, 512, &[(&back, 0, 0), (&front, 0, 256)]);
     let out_dir = dir.join("out");
     let o = out_dir.to_str().unwrap();
     let fit = run(&["fit", "--pair", joined.to_str().unwrap(), "--category", "tshirt", "--out", o, "--steps", "80", "--inpaint", "none", "--quiet"]);
@@ -247,6 +247,13 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
     assert_fails_with(
         &run(&["fit", "--pair", single.to_str().unwrap(), "--category", "tshirt", "--out", refused.to_str().unwrap(), "--quiet"]),
         &["single.png", "one garment found, not two side by side or one above the other"],
+    );
+    assert!(!refused.exists(), "a refused pair leaves no output folder");
+    // Nor is a listing with a third view cut.
+    let three = join("three.png", 768, 256, &[(&front, 0, 0), (&back, 256, 0), (&front, 512, 0)]);
+    assert_fails_with(
+        &run(&["fit", "--pair", three.to_str().unwrap(), "--category", "tshirt", "--out", refused.to_str().unwrap(), "--quiet"]),
+        &["three.png", "a third garment was found beside the two"],
     );
     assert!(!refused.exists(), "a refused pair leaves no output folder");
 }

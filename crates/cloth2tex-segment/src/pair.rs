@@ -55,6 +55,16 @@ pub enum PairError {
         /// The second garment's span.
         second: (u32, u32),
     },
+    /// A third garment of like size and shape lies beside the two (a
+    /// listing with a third view): which two are the front and the back
+    /// is not for the cut to guess. Its box, exclusive ends.
+    #[error("a third garment was found beside the two (columns {}-{}, rows {}-{}): crop the image to the front and back, or give them as two photos", .x.0, .x.1, .y.0, .y.1)]
+    Third {
+        /// Its columns.
+        x: (u32, u32),
+        /// Its rows.
+        y: (u32, u32),
+    },
     /// The image could not be segmented at all.
     #[error(transparent)]
     Segment(#[from] crate::SegmentError),
@@ -103,6 +113,22 @@ impl Found {
     fn like_shaped(&self, other: &Found) -> bool {
         let (a, b) = (self.aspect(), other.aspect());
         a.max(b) / a.min(b) <= MAX_ASPECT_RATIO
+    }
+
+    /// Whether this one, found after `first` and `second`, is a third
+    /// garment: clear of both, no panel, of like shape and of like size
+    /// ([`MIN_SECOND_AREA`] of the smaller's area at least).
+    fn is_third(&self, first: &Found, second: &Found) -> bool {
+        let big = self.area as f32 >= MIN_SECOND_AREA * first.area.min(second.area) as f32;
+        big && !self.lies_over(first) && !self.lies_over(second) && !self.is_panel() && self.like_shaped(first)
+    }
+
+    /// Refused as [`PairError::Third`] where [`Found::is_third`] after `first` and `second`.
+    fn refuse_as_third(&self, first: &Found, second: &Found) -> Result<(), PairError> {
+        match self.is_third(first, second) {
+            true => Err(PairError::Third { x: self.x, y: self.y }),
+            false => Ok(()),
+        }
     }
 
     /// The same box with rows and columns swapped.
@@ -168,6 +194,10 @@ pub const CROP_MARGIN: f32 = 0.1;
 /// and lay over it instead (its soft shadow, its halo).
 const ROUNDS: usize = 3;
 
+/// Rounds of painting over when looking for a third garment: three found
+/// the same ones on seed 8's composites, at 0.3 s more per cut.
+const THIRD_ROUNDS: usize = 1;
+
 /// Where `image`, showing two garments side by side or one above the
 /// other, is cut into two photos. The garments are the two largest opaque
 /// regions of `alpha` (a cut-out's alpha channel, the image's size), or
@@ -182,15 +212,29 @@ const ROUNDS: usize = 3;
 /// be of like size ([`MIN_SECOND_AREA`]) and shape ([`MAX_ASPECT_RATIO`]),
 /// and their boxes may overlap across the cut by [`MAX_BOX_OVERLAP`] at most.
 /// Where none gives a pair, the image is refused for the preferred mask's
-/// reason.
+/// reason. Where a third garment lies beside the two, found as the second
+/// was (the third-largest opaque region of `alpha`), the image is refused
+/// ([`PairError::Third`]).
 pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptions) -> Result<Pair, PairError> {
     let (w, h) = image.dimensions();
     if let Some(a) = alpha {
-        let opaque = bools(a);
-        let first = regions::largest_component(&opaque, w, h).ok_or(crate::SegmentError::Empty)?;
-        let rest: Vec<bool> = opaque.iter().zip(&first).map(|(o, f)| *o && !f).collect();
-        let first = Found::of(&first, w).ok_or(crate::SegmentError::Empty)?;
-        return side_by_side(first, regions::largest_component(&rest, w, h).and_then(|m| Found::of(&m, w)), w, h);
+        // The three largest opaque regions, largest first.
+        let mut rest = bools(a);
+        let found: Vec<Found> = (0..3)
+            .map_while(|_| {
+                let region = regions::largest_component(&rest, w, h)?;
+                rest.iter_mut().zip(&region).for_each(|(r, taken)| *r &= !taken);
+                Found::of(&region, w)
+            })
+            .collect();
+        let (first, second) = match found[..] {
+            [] => return Err(crate::SegmentError::Empty.into()),
+            [_] => return Err(nothing_beside()),
+            [first, second, ..] => (first, second),
+        };
+        let pair = side_by_side(first, second, w, h)?;
+        found.get(2).map_or(Ok(()), |third| third.refuse_as_third(&first, &second))?;
+        return Ok(pair);
     }
     let (mut refusal, mut preferred_area) = (None, None);
     for candidate in garment_candidates(image, opts)? {
@@ -204,8 +248,19 @@ pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptio
         if (first.area as f32) < MIN_FIRST_SHARE * *preferred_area.get_or_insert(first.area) as f32 {
             continue;
         }
-        match beside(image, &first, mask, opts).and_then(|second| side_by_side(first, second, w, h)) {
+        let cut = beside(image, &[first], mask, opts, ROUNDS).and_then(|second| {
+            let second = second.ok_or_else(nothing_beside)?;
+            let pair = side_by_side(first, second.found, w, h)?;
+            // What cannot be segmented once the two are painted over holds no third.
+            if let Ok(Some(third)) = beside(&second.painted, &[first, second.found], second.mask, opts, THIRD_ROUNDS) {
+                third.found.refuse_as_third(&first, &second.found)?;
+            }
+            Ok(pair)
+        });
+        match cut {
             Ok(pair) => return Ok(pair),
+            // No other first garment makes three into a pair.
+            Err(e @ PairError::Third { .. }) => return Err(e),
             // The preferred mask's refusal is the one told.
             Err(e) => refusal = refusal.or(Some(e)),
         }
@@ -218,36 +273,52 @@ fn bools(mask: &GrayImage) -> Vec<bool> {
     mask.as_raw().iter().map(|&v| v > 127).collect()
 }
 
-/// The garment beside `first` (found as `over`) in `image`: `over` painted
-/// over, the first of the painted image's candidates clear of `first`'s
-/// box, not a panel and of like shape; none where nothing is found.
-fn beside(image: &RgbImage, first: &Found, mut over: Vec<bool>, opts: &SegmentOptions) -> Result<Option<Found>, PairError> {
+/// Why an image with one garment found and nothing else is refused.
+fn nothing_beside() -> PairError {
+    PairError::One("nothing beside it".into())
+}
+
+/// What [`beside`] found: the garment, its mask, and the image it was
+/// found in (all found before it painted over).
+struct Beside {
+    found: Found,
+    mask: Vec<bool>,
+    painted: RgbImage,
+}
+
+/// The garment beside those `known` (the last found as `over`) in
+/// `image`: `over` painted over, the first of the painted image's
+/// candidates clear of every known garment's box, not a panel and shaped
+/// like the first; else the preferred candidate once `rounds` rounds have
+/// painted over what lay over them (a shadow, a halo) where it is no
+/// panel; none where nothing is found.
+fn beside(image: &RgbImage, known: &[Found], mut over: Vec<bool>, opts: &SegmentOptions, rounds: usize) -> Result<Option<Beside>, PairError> {
     let (w, h) = image.dimensions();
     let (mut painted, mut last) = (image.clone(), None);
-    for _ in 0..ROUNDS {
+    let clear = |f: &Found| !known.iter().any(|k| f.lies_over(k)) && !f.is_panel() && f.like_shaped(&known[0]);
+    for _ in 0..rounds {
         painted = painted_over(&painted, &morphology::dilate(&over, w, h, ERASE_GROWTH));
         let candidates = match garment_candidates(&painted, opts) {
             Ok(c) => c,
             Err(crate::SegmentError::Empty) => break,
             Err(e) => return Err(PairError::One(format!("beside it, {e}"))),
         };
-        let found: Vec<(Option<Found>, Vec<bool>)> = candidates.iter().map(|c| bools(&c.mask)).map(|m| (Found::of(&m, w), m)).collect();
-        if let Some(clear) = found.iter().find_map(|(f, _)| f.filter(|f| !f.lies_over(first) && !f.is_panel() && f.like_shaped(first))) {
-            return Ok(Some(clear));
+        let mut found: Vec<(Option<Found>, Vec<bool>)> = candidates.iter().map(|c| bools(&c.mask)).map(|m| (Found::of(&m, w), m)).collect();
+        if let Some(i) = found.iter().position(|(f, _)| f.as_ref().is_some_and(clear)) {
+            let (f, mask) = found.swap_remove(i);
+            return Ok(f.map(|found| Beside { found, mask, painted }));
         }
-        // None is clear of it: the preferred one is painted over in turn.
-        (last, over) = found.into_iter().next().expect("at least one candidate");
-        if last.is_none() {
-            break;
-        }
+        // None is clear of them: the preferred one is painted over in turn.
+        let (Some(f), mask) = found.into_iter().next().expect("at least one candidate") else { break };
+        over = mask.clone();
+        last = Some(Beside { found: f, mask, painted: painted.clone() });
     }
-    Ok(last.filter(|f| !f.is_panel()))
+    Ok(last.filter(|b| !b.found.is_panel()))
 }
 
 /// The pair the `first` garment found and the `second` one beside it
 /// make in a `w` x `h` image, or why they are not one.
-fn side_by_side(first: Found, second: Option<Found>, w: u32, h: u32) -> Result<Pair, PairError> {
-    let second = second.ok_or_else(|| PairError::One("nothing beside it".into()))?;
+fn side_by_side(first: Found, second: Found, w: u32, h: u32) -> Result<Pair, PairError> {
     let share = second.area.min(first.area) as f32 / second.area.max(first.area) as f32;
     if share < MIN_SECOND_AREA {
         let whose = if second.area <= first.area { "the largest thing beside it has" } else { "it has" };
@@ -392,14 +463,32 @@ mod tests {
         assert!(matches!(err, PairError::One(_)), "{err}");
         let strip = Found { area: 2400, x: (10, 230), y: (85, 97) };
         let t = Found { area: 4800, x: (60, 180), y: (20, 80) };
-        assert!(side_by_side(t, Some(strip), 240, 100).unwrap_err().to_string().contains("another shape"));
+        assert!(side_by_side(t, strip, 240, 100).unwrap_err().to_string().contains("another shape"));
         let tag = pair_cut(&blocks(240, &[(20, 140), (180, 200)]), None, &opts).unwrap_err();
         assert!(tag.to_string().contains("% of the other's area"), "{tag}");
         // Nor is a garment beside a logo taken for the first garment.
         let (logo, shirt) = (Found { area: 2000, x: (20, 72), y: (19, 72) }, Found { area: 71000, x: (40, 460), y: (190, 460) });
-        assert!(side_by_side(logo, Some(shirt), 500, 500).unwrap_err().to_string().contains("it has 3% of the other's area"));
+        assert!(side_by_side(logo, shirt, 500, 500).unwrap_err().to_string().contains("it has 3% of the other's area"));
         // Touching: one garment as wide as both.
         assert!(matches!(pair_cut(&blocks(240, &[(20, 120), (120, 220)]), None, &opts), Err(PairError::One(_))));
+    }
+
+    #[test]
+    fn a_third_garment_beside_the_two_is_refused() {
+        let opts = SegmentOptions::default();
+        let side = blocks(360, &[(20, 100), (140, 220), (260, 340)]);
+        let err = pair_cut(&side, None, &opts).unwrap_err();
+        assert!(matches!(err, PairError::Third { .. }), "{err}");
+        let stacked = RgbImage::from_fn(100, 360, |x, y| *side.get_pixel(y, x));
+        let err = pair_cut(&stacked, None, &opts).unwrap_err();
+        assert!(matches!(err, PairError::Third { .. }), "{err}");
+        // A tag beside the two is no third garment.
+        assert_eq!(pair_cut(&blocks(300, &[(20, 100), (140, 220), (250, 270)]), None, &opts).unwrap().cut, 120);
+        // A cut-out's third opaque region alike.
+        let img = RgbImage::from_pixel(360, 100, Rgb([128; 3]));
+        let views = |n: usize| GrayImage::from_fn(360, 100, |x, y| image::Luma([if [(20, 100), (140, 220), (260, 340)][..n].iter().any(|&c| in_t(x, y, c, (20, 80))) { 255 } else { 0 }]));
+        assert!(matches!(pair_cut(&img, Some(&views(3)), &opts), Err(PairError::Third { .. })));
+        assert_eq!(pair_cut(&img, Some(&views(2)), &opts).unwrap().cut, 120);
     }
 
     #[test]

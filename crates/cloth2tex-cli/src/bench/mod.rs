@@ -290,19 +290,18 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     println!("{:<28} {:<26} {cut}  {:.2} s", r.pair, r.kind, r.seconds);
                 }
             })?;
-            let (singles, rows): (Vec<pair::Row>, Vec<pair::Row>) = rows.into_iter().partition(|r| r.single);
+            let (others, rows): (Vec<pair::Row>, Vec<pair::Row>) = rows.into_iter().partition(|r| r.views != 2);
             let right = rows.iter().filter(|r| r.cut.is_ok() && r.misplaced == 0).count();
             let refused = rows.iter().filter(|r| r.cut.is_err()).count();
-            let singles_cut = singles.iter().filter(|r| r.cut.is_ok()).count();
             let cut: Vec<&pair::Row> = rows.iter().filter(|r| r.cut.is_ok()).collect();
             let mean_iou = cut.iter().map(|r| (r.mask_iou[0] + r.mask_iou[1]) / 2.0).sum::<f32>() / cut.len().max(1) as f32;
             let seconds = rows.iter().map(|r| r.seconds).sum::<f64>() / rows.len().max(1) as f64;
-            let single_seconds = singles.iter().map(|r| r.seconds).sum::<f64>() / singles.len().max(1) as f64;
+            let refusals = [1, 3].map(|views| pair::Refusals::of(&others, views));
             if json {
                 println!(
                     "{}",
                     serde_json::json!({"rows": rows, "right": right, "refused": refused, "mean_mask_iou": mean_iou, "mean_seconds": seconds,
-                        "singles": singles, "singles_cut": singles_cut, "mean_single_seconds": single_seconds})
+                        "others": others, "refusals": refusals})
                 );
             } else {
                 println!(
@@ -311,7 +310,9 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     rows.len(),
                     rows.len() - right - refused
                 );
-                println!("{} photos of one garment: {} refused, {singles_cut} cut (wrong); {single_seconds:.2} s each", singles.len(), singles.len() - singles_cut);
+                for (r, what) in refusals.iter().zip(["photos of one garment", "images of three views"]) {
+                    println!("{} {what}: {} refused, {} cut (wrong); {:.2} s each", r.images, r.images - r.cut, r.cut, r.mean_seconds);
+                }
             }
             Ok(())
         }

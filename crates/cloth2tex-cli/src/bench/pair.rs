@@ -27,8 +27,10 @@ pub struct Row {
     pub pair: String,
     /// `catalog` (the photos joined as they are) or the background kind.
     pub kind: String,
-    /// The front photo alone, which is to be refused: any cut is wrong.
-    pub single: bool,
+    /// Views the image shows: 2 (front and back) is a pair; 1 (the front
+    /// alone) and 3 (front, back and the front mirrored, as a listing with
+    /// a third view) are to be refused, so any cut of them is wrong.
+    pub views: usize,
     /// The cut column, or why the image was refused.
     pub cut: Result<u32, String>,
     /// Garment pixels (hand-made masks) on the wrong side of the cut.
@@ -37,6 +39,29 @@ pub struct Row {
     pub mask_iou: [f32; 2],
     /// Seconds to find the cut.
     pub seconds: f64,
+}
+
+/// How the images of one number of views, all to be refused, fared.
+#[derive(Serialize)]
+pub struct Refusals {
+    /// Views each image shows (1 or 3).
+    pub views: usize,
+    /// Images of that many views.
+    pub images: usize,
+    /// How many of them were cut (each cut is wrong).
+    pub cut: usize,
+    /// Mean seconds to refuse (or cut) one.
+    pub mean_seconds: f64,
+}
+
+impl Refusals {
+    /// The figures of the `rows` that show `views` views.
+    pub fn of(rows: &[Row], views: usize) -> Refusals {
+        let set: Vec<&Row> = rows.iter().filter(|r| r.views == views).collect();
+        let cut = set.iter().filter(|r| r.cut.is_ok()).count();
+        let mean_seconds = set.iter().map(|r| r.seconds).sum::<f64>() / set.len().max(1) as f64;
+        Refusals { views, images: set.len(), cut, mean_seconds }
+    }
 }
 
 /// `first` and `second` side by side on one canvas of `ground`,
@@ -109,12 +134,13 @@ fn score(pair: &str, kind: String, image: &RgbImage, truth: &GrayImage, front_ed
         }
     }
     let cut = found.map(|p| p.cut);
-    Ok(Row { pair: pair.to_string(), kind, single: false, cut, misplaced, mask_iou: mask_iou_pair, seconds })
+    Ok(Row { pair: pair.to_string(), kind, views: 2, cut, misplaced, mask_iou: mask_iou_pair, seconds })
 }
 
 /// Runs the joined catalog pairs of `root` and `per_pair` composites of
 /// each (the background kinds in turn, seeds drawn from `seed`), then each
-/// front photo alone and its composites alike (to be refused); `stacked`
+/// front photo alone and each pair with a third view, and their composites
+/// alike (to be refused); `stacked`
 /// joins the front above the back; `keep` receives each image with its
 /// cut drawn.
 pub fn run(root: &Path, per_pair: usize, seed: u64, stacked: bool, keep: Option<&Path>, mut each: impl FnMut(&Row)) -> Result<Vec<Row>> {
@@ -127,16 +153,23 @@ pub fn run(root: &Path, per_pair: usize, seed: u64, stacked: bool, keep: Option<
         let [front, back] = [truth(&dir, "front")?, truth(&dir, "back")?];
         let image = joined(&front.image, &back.image, image::Rgb([255; 3]), stacked);
         let mask = joined(&front.truth, &back.truth, image::Luma([0]), stacked);
-        for (single, (image, mask)) in [(false, (&image, &mask)), (true, (&front.image, &front.truth))] {
+        // A third view: the front mirrored after the back.
+        let third = joined(&image, &imageops::flip_horizontal(&front.image), image::Rgb([255; 3]), stacked);
+        let third_mask = joined(&mask, &imageops::flip_horizontal(&front.truth), image::Luma([0]), stacked);
+        for (views, (image, mask)) in [(2, (&image, &mask)), (1, (&front.image, &front.truth)), (3, (&third, &third_mask))] {
             let mut run_one = |kind: String, image: &RgbImage, mask: &GrayImage, edge: u32| -> Result<()> {
-                let name = if single { format!("single-{kind}") } else { kind };
-                let row = Row { single, ..score(&pair, name, image, mask, edge, stacked, &template, &fitter, keep)? };
+                let name = match views {
+                    1 => format!("single-{kind}"),
+                    3 => format!("three-{kind}"),
+                    _ => kind,
+                };
+                let row = Row { views, ..score(&pair, name, image, mask, edge, stacked, &template, &fitter, keep)? };
                 each(&row);
                 rows.push(row);
                 Ok(())
             };
             // Where the front's photo ends in the joined image (all of it, for a front alone).
-            let (w, h) = if single { image.dimensions() } else { front.image.dimensions() };
+            let (w, h) = if views == 1 { image.dimensions() } else { front.image.dimensions() };
             let front_edge = along(w, h, stacked);
             run_one("catalog".into(), image, mask, front_edge)?;
             for k in 0..per_pair {
