@@ -14,7 +14,8 @@ use crate::{Error, Photo};
 /// [`cloth2tex_segment::pair_cut`] finds the gap between the two garments,
 /// each photo cropped around its garment. The front is the left or top
 /// one (`back_left`: the right or bottom one). A
-/// cut-out's alpha channel finds the garments where it has one. Where the
+/// cut-out's alpha channel finds the garments where it has one. An image
+/// of one garment, or of three views, is an [`Error::Input`]. Where the
 /// image was cut (and any warning of reading it) is told when the front
 /// photo is read, and so lands in the fit's report.
 pub fn photos_side_by_side(path: impl AsRef<Path>, back_left: bool) -> Result<[Photo; 2], Error> {
