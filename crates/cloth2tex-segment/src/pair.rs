@@ -109,18 +109,20 @@ impl Found {
         len(self.x) as f32 / len(self.y) as f32
     }
 
-    /// Whether its box and `other`'s are of like shape ([`MAX_ASPECT_RATIO`]).
-    fn like_shaped(&self, other: &Found) -> bool {
+    /// Whether its box and `other`'s are of like shape: width-to-height
+    /// ratios within `most` times each other.
+    fn like_shaped(&self, other: &Found, most: f32) -> bool {
         let (a, b) = (self.aspect(), other.aspect());
-        a.max(b) / a.min(b) <= MAX_ASPECT_RATIO
+        a.max(b) / a.min(b) <= most
     }
 
     /// Whether this one, found after `first` and `second`, is a third
-    /// garment: clear of both, no panel, of like shape and of like size
-    /// ([`MIN_SECOND_AREA`] of the smaller's area at least).
+    /// garment: clear of both, no panel, shaped like the first
+    /// ([`THIRD.most_aspect`](THIRD)) and of like size ([`MIN_SECOND_AREA`]
+    /// of the smaller's area at least).
     fn is_third(&self, first: &Found, second: &Found) -> bool {
         let big = self.area as f32 >= MIN_SECOND_AREA * first.area.min(second.area) as f32;
-        big && !self.lies_over(first) && !self.lies_over(second) && !self.is_panel() && self.like_shaped(first)
+        big && !self.lies_over(first) && !self.lies_over(second) && !self.is_panel() && self.like_shaped(first, THIRD.most_aspect)
     }
 
     /// Refused as [`PairError::Third`] where [`Found::is_third`] after `first` and `second`.
@@ -190,13 +192,25 @@ fn overlap_words(stacked: bool, (a0, a1): (u32, u32), (b0, b1): (u32, u32)) -> S
 /// garment's longer side.
 pub const CROP_MARGIN: f32 = 0.1;
 
-/// Most rounds of painting over what was found beside the first garment
-/// and lay over it instead (its soft shadow, its halo).
-const ROUNDS: usize = 3;
+/// How [`beside`] looks for a garment beside those found.
+struct Look {
+    /// Most rounds of painting over what was found and lay over a garment
+    /// found before (its soft shadow, its halo).
+    rounds: usize,
+    /// Most that its box's shape may differ from the first garment's
+    /// (width over height, the larger ratio over the smaller).
+    most_aspect: f32,
+}
 
-/// Rounds of painting over when looking for a third garment: three found
-/// the same ones on seed 8's composites, at 0.3 s more per cut.
-const THIRD_ROUNDS: usize = 1;
+/// How the second garment is looked for.
+const SECOND: Look = Look { rounds: 3, most_aspect: MAX_ASPECT_RATIO };
+
+/// How a third garment is looked for: one round (three found the same
+/// ones on seed 8's composites, at 0.3 s more per cut), and closer in
+/// shape than a pair must be. The pairs cut on seeds 4 and 8 had boxes
+/// at most 1.30x apart in shape; a banner's piece taken for a third view
+/// was 1.8x apart from the T-shirt beside it.
+const THIRD: Look = Look { rounds: 1, most_aspect: 1.5 };
 
 /// Where `image`, showing two garments side by side or one above the
 /// other, is cut into two photos. The garments are the two largest opaque
@@ -248,11 +262,11 @@ pub fn pair_cut(image: &RgbImage, alpha: Option<&GrayImage>, opts: &SegmentOptio
         if (first.area as f32) < MIN_FIRST_SHARE * *preferred_area.get_or_insert(first.area) as f32 {
             continue;
         }
-        let cut = beside(image, &[first], mask, opts, ROUNDS).and_then(|second| {
+        let cut = beside(image, &[first], mask, opts, &SECOND).and_then(|second| {
             let second = second.ok_or_else(nothing_beside)?;
             let pair = side_by_side(first, second.found, w, h)?;
             // What cannot be segmented once the two are painted over holds no third.
-            if let Ok(Some(third)) = beside(&second.painted, &[first, second.found], second.mask, opts, THIRD_ROUNDS) {
+            if let Ok(Some(third)) = beside(&second.painted, &[first, second.found], second.mask, opts, &THIRD) {
                 third.found.refuse_as_third(&first, &second.found)?;
             }
             Ok(pair)
@@ -289,14 +303,14 @@ struct Beside {
 /// The garment beside those `known` (the last found as `over`) in
 /// `image`: `over` painted over, the first of the painted image's
 /// candidates clear of every known garment's box, not a panel and shaped
-/// like the first; else the preferred candidate once `rounds` rounds have
+/// like the first (`look`); else the preferred candidate once its rounds have
 /// painted over what lay over them (a shadow, a halo) where it is no
 /// panel; none where nothing is found.
-fn beside(image: &RgbImage, known: &[Found], mut over: Vec<bool>, opts: &SegmentOptions, rounds: usize) -> Result<Option<Beside>, PairError> {
+fn beside(image: &RgbImage, known: &[Found], mut over: Vec<bool>, opts: &SegmentOptions, look: &Look) -> Result<Option<Beside>, PairError> {
     let (w, h) = image.dimensions();
     let (mut painted, mut last) = (image.clone(), None);
-    let clear = |f: &Found| !known.iter().any(|k| f.lies_over(k)) && !f.is_panel() && f.like_shaped(&known[0]);
-    for _ in 0..rounds {
+    let clear = |f: &Found| !known.iter().any(|k| f.lies_over(k)) && !f.is_panel() && f.like_shaped(&known[0], look.most_aspect);
+    for _ in 0..look.rounds {
         painted = painted_over(&painted, &morphology::dilate(&over, w, h, ERASE_GROWTH));
         let candidates = match garment_candidates(&painted, opts) {
             Ok(c) => c,
@@ -324,7 +338,7 @@ fn side_by_side(first: Found, second: Found, w: u32, h: u32) -> Result<Pair, Pai
         let whose = if second.area <= first.area { "the largest thing beside it has" } else { "it has" };
         return Err(PairError::One(format!("{whose} {:.0}% of the other's area", 100.0 * share)));
     }
-    if !first.like_shaped(&second) {
+    if !first.like_shaped(&second, MAX_ASPECT_RATIO) {
         let (a, b) = (first.aspect(), second.aspect());
         return Err(PairError::One(format!("the largest thing beside it has another shape (its box's width over height is {b:.1}, against {a:.1})")));
     }
@@ -482,8 +496,10 @@ mod tests {
         let stacked = RgbImage::from_fn(100, 360, |x, y| *side.get_pixel(y, x));
         let err = pair_cut(&stacked, None, &opts).unwrap_err();
         assert!(matches!(err, PairError::Third { .. }), "{err}");
-        // A tag beside the two is no third garment.
+        // A tag beside the two is no third garment, nor is a thing of half
+        // their area whose box is 1.8x apart in shape (a banner's piece).
         assert_eq!(pair_cut(&blocks(300, &[(20, 100), (140, 220), (250, 270)]), None, &opts).unwrap().cut, 120);
+        assert_eq!(pair_cut(&blocks(330, &[(20, 100), (140, 220), (260, 304)]), None, &opts).unwrap().cut, 120);
         // A cut-out's third opaque region alike.
         let img = RgbImage::from_pixel(360, 100, Rgb([128; 3]));
         let views = |n: usize| GrayImage::from_fn(360, 100, |x, y| image::Luma([if [(20, 100), (140, 220), (260, 340)][..n].iter().any(|&c| in_t(x, y, c, (20, 80))) { 255 } else { 0 }]));
