@@ -116,18 +116,13 @@ impl Found {
         a.max(b) / a.min(b) <= most
     }
 
-    /// Whether this one, found after `first` and `second`, is a third
-    /// garment: clear of both, no panel, shaped like the first
-    /// ([`THIRD.most_aspect`](THIRD)) and of like size ([`MIN_SECOND_AREA`]
-    /// of the smaller's area at least).
-    fn is_third(&self, first: &Found, second: &Found) -> bool {
-        let big = self.area as f32 >= MIN_SECOND_AREA * first.area.min(second.area) as f32;
-        big && !self.lies_over(first) && !self.lies_over(second) && !self.is_panel() && self.like_shaped(first, THIRD.most_aspect)
-    }
-
-    /// Refused as [`PairError::Third`] where [`Found::is_third`] after `first` and `second`.
+    /// Refused as [`PairError::Third`] where this one, found after `first`
+    /// and `second`, is a third garment: [clear](Look::clear) of both as
+    /// [`THIRD`] looks, and of like size ([`MIN_SECOND_AREA`] of the
+    /// smaller's area at least).
     fn refuse_as_third(&self, first: &Found, second: &Found) -> Result<(), PairError> {
-        match self.is_third(first, second) {
+        let big = self.area as f32 >= MIN_SECOND_AREA * first.area.min(second.area) as f32;
+        match big && THIRD.clear(self, &[*first, *second]) {
             true => Err(PairError::Third { x: self.x, y: self.y }),
             false => Ok(()),
         }
@@ -200,6 +195,14 @@ struct Look {
     /// Most that its box's shape may differ from the first garment's
     /// (width over height, the larger ratio over the smaller).
     most_aspect: f32,
+}
+
+impl Look {
+    /// Whether `f` is clear of every `known` garment's box, no panel, and
+    /// shaped like the first of them.
+    fn clear(&self, f: &Found, known: &[Found]) -> bool {
+        !known.iter().any(|k| f.lies_over(k)) && !f.is_panel() && f.like_shaped(&known[0], self.most_aspect)
+    }
 }
 
 /// How the second garment is looked for.
@@ -302,14 +305,13 @@ struct Beside {
 
 /// The garment beside those `known` (the last found as `over`) in
 /// `image`: `over` painted over, the first of the painted image's
-/// candidates clear of every known garment's box, not a panel and shaped
-/// like the first (`look`); else the preferred candidate once its rounds have
-/// painted over what lay over them (a shadow, a halo) where it is no
-/// panel; none where nothing is found.
+/// candidates [clear](Look::clear) of them as `look` looks; else the
+/// preferred candidate once its rounds have painted over what lay over
+/// them (a shadow, a halo) where it is no panel; none where nothing is
+/// found.
 fn beside(image: &RgbImage, known: &[Found], mut over: Vec<bool>, opts: &SegmentOptions, look: &Look) -> Result<Option<Beside>, PairError> {
     let (w, h) = image.dimensions();
     let (mut painted, mut last) = (image.clone(), None);
-    let clear = |f: &Found| !known.iter().any(|k| f.lies_over(k)) && !f.is_panel() && f.like_shaped(&known[0], look.most_aspect);
     for _ in 0..look.rounds {
         painted = painted_over(&painted, &morphology::dilate(&over, w, h, ERASE_GROWTH));
         let candidates = match garment_candidates(&painted, opts) {
@@ -318,7 +320,7 @@ fn beside(image: &RgbImage, known: &[Found], mut over: Vec<bool>, opts: &Segment
             Err(e) => return Err(PairError::One(format!("beside it, {e}"))),
         };
         let mut found: Vec<(Option<Found>, Vec<bool>)> = candidates.iter().map(|c| bools(&c.mask)).map(|m| (Found::of(&m, w), m)).collect();
-        if let Some(i) = found.iter().position(|(f, _)| f.as_ref().is_some_and(clear)) {
+        if let Some(i) = found.iter().position(|(f, _)| f.as_ref().is_some_and(|f| look.clear(f, known))) {
             let (f, mask) = found.swap_remove(i);
             return Ok(f.map(|found| Beside { found, mask, painted }));
         }
