@@ -8,16 +8,17 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use cloth2tex::staging::{chain, unwinding};
-use cloth2tex::{FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
+use cloth2tex::staging::{chain, staged, unwinding};
+use cloth2tex::{ChosenBody, DrapeOptions, FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
 use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
+use crate::drape_args::DrapeArgs;
 use crate::fit_cmd::load_template;
 use crate::inpaint_args::InpaintArgs;
-use crate::page_args::PageArgs;
 use crate::item_lock::ItemLock;
+use crate::page_args::PageArgs;
 
 /// Arguments of `cloth2tex batch`.
 #[derive(Args)]
@@ -26,8 +27,9 @@ pub struct BatchArgs {
     /// line). Fields as `fit`'s flags: `front` and `back` (or `pair`, with
     /// an optional `back_left`), `category` or `template` +
     /// `template_landmarks`, optional `id`, `front_mask`, `back_mask`,
-    /// `front_landmarks`, `back_landmarks`, `texture_size`, `steps`. Paths
-    /// are relative to the manifest.
+    /// `front_landmarks`, `back_landmarks`, `texture_size`, `steps`, and
+    /// `body` (a preset or a body file: the garment is also draped on it,
+    /// into the item's `tryon/`). Paths are relative to the manifest.
     manifest: PathBuf,
     /// Output folder: one sub-folder per item, and `summary.json`.
     #[arg(long)]
@@ -64,6 +66,7 @@ struct Item {
     template_landmarks: Option<PathBuf>,
     texture_size: Option<u32>,
     steps: Option<usize>,
+    body: Option<String>,
 }
 
 /// What happened to one item, as written to `summary.json`.
@@ -120,14 +123,49 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
             (None, f, b) if f.is_none() || b.is_none() => bail!("{}: item {}: give `front` and `back`, or `pair`", path.display(), n + 1),
             _ => {}
         }
-        for p in [&mut item.front, &mut item.back, &mut item.pair, &mut item.front_mask, &mut item.back_mask, &mut item.front_landmarks, &mut item.back_landmarks, &mut item.template, &mut item.template_landmarks]
-            .into_iter()
-            .flatten()
+        if let Some(body) = item.body.as_mut().filter(|b| is_body_file(b)) {
+            *body = base.join(&*body).to_string_lossy().into_owned();
+        }
+        for p in [
+            &mut item.front,
+            &mut item.back,
+            &mut item.pair,
+            &mut item.front_mask,
+            &mut item.back_mask,
+            &mut item.front_landmarks,
+            &mut item.back_landmarks,
+            &mut item.template,
+            &mut item.template_landmarks,
+        ]
+        .into_iter()
+        .flatten()
         {
             *p = base.join(&*p);
         }
     }
     Ok(items)
+}
+
+/// Whether a manifest's `body` names a file (else a preset).
+fn is_body_file(body: &str) -> bool {
+    body.contains(['/', '\\']) || body.contains('.')
+}
+
+/// The bodies of a run, each built once and shared by every item that names it.
+#[derive(Default)]
+struct Bodies(Mutex<HashMap<String, Arc<ChosenBody>>>);
+
+impl Bodies {
+    /// The body `spec` names, built on first use.
+    fn of(&self, spec: &str) -> Result<Arc<ChosenBody>> {
+        let mut built = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(body) = built.get(spec) {
+            return Ok(body.clone());
+        }
+        let body = Arc::new(DrapeArgs::default().body(spec)?);
+        built.insert(spec.to_string(), body.clone());
+        Ok(body)
+    }
 }
 
 /// The templates of a run, each built once (about a quarter of a second)
@@ -152,11 +190,12 @@ impl Templates {
 
 /// Fits one item into `out/<id>`; an item whose `report.json` exists is
 /// skipped, one that another run is fitting (its lock) is left to it.
-fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
+fn process(item: &Item, shared: &Shared, out: &Path, inpaint: &Inpaint, page: &Page) -> Outcome {
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
-    let outcome = |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
+    let outcome =
+        |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
     let _lock = match ItemLock::take(out, &id) {
         Ok(lock) => lock,
         Err(path) => {
@@ -168,7 +207,8 @@ fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, pa
         return outcome("skipped", Some(iou), None, notes);
     }
     let result = unwinding(&dir, || -> Result<([f32; 2], Notes)> {
-        let template = templates.of(item)?;
+        let template = shared.templates.of(item)?;
+        let body = item.body.as_deref().map(|b| shared.bodies.of(b)).transpose()?;
         let d = FitConfig::default();
         let fit = FitConfig { steps: item.steps.unwrap_or(d.steps), texture_size: item.texture_size.map_or(d.texture_size, TextureSize::Fixed), ..d };
         let [front, back] = match (&item.pair, &item.front, &item.back) {
@@ -182,14 +222,38 @@ fn process(item: &Item, templates: &Templates, out: &Path, inpaint: &Inpaint, pa
         let options = Options { fit, inpaint: inpaint.clone() };
         let mut garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
         garment.page = page.clone();
-        garment.save(&dir)?;
-        let fit = &garment.fit;
-        Ok((fit.report.iou, (fit.report.review.reasons.clone(), fit.report.warnings.clone())))
+        let mut review = garment.fit.report.review.reasons.clone();
+        let tryon = match &body {
+            Some(body) => {
+                let mut tryon = garment.drape(body, &DrapeOptions::default(), &mut |_, _, _| {})?;
+                tryon.page = page.clone();
+                review.extend(tryon.drape.review.iter().map(|r| format!("drape: {r}")));
+                Some(tryon)
+            }
+            None => None,
+        };
+        staged(&dir, |stage| -> Result<()> {
+            garment.write_into(stage)?;
+            if let Some(tryon) = &tryon {
+                let tryon_dir = stage.join("tryon");
+                std::fs::create_dir_all(&tryon_dir)?;
+                tryon.write_into(&tryon_dir)?;
+            }
+            Ok(())
+        })?;
+        Ok((garment.fit.report.iou, (review, garment.fit.report.warnings.clone())))
     });
     match result {
         Ok((iou, notes)) => outcome("done", Some(iou), None, notes),
         Err(e) => outcome("failed", None, Some(chain(&*e)), Default::default()),
     }
+}
+
+/// What the items of a run share: templates and bodies, each built once.
+#[derive(Default)]
+struct Shared {
+    templates: Templates,
+    bodies: Bodies,
 }
 
 /// A finished item's review reasons and warnings.
@@ -215,20 +279,25 @@ pub fn run(args: BatchArgs) -> Result<()> {
     let page = args.page.page();
     // The gallery covers every item of the folder, and follows the run.
     let gallery = std::sync::Mutex::new(Gallery::scan(&args.out));
-    let templates = Templates::default();
-    let outcomes = run_queue(&items, args.jobs, |item| process(item, &templates, &args.out, &inpaint, &page), |o: &Outcome| {
-        bar.set_message(format!("{} {}", o.id, o.status));
-        bar.inc(1);
-        let mut g = gallery.lock().expect("no gallery update panicked");
-        match (o.status, &o.error) {
-            ("done" | "skipped", _) => g.done(&o.id),
-            ("failed", Some(e)) => g.failed(&o.id, e),
-            _ => {}
-        }
-        if let Err(e) = g.write(false) {
-            bar.println(format!("warning: {e}"));
-        }
-    });
+    let shared = Shared::default();
+    let outcomes = run_queue(
+        &items,
+        args.jobs,
+        |item| process(item, &shared, &args.out, &inpaint, &page),
+        |o: &Outcome| {
+            bar.set_message(format!("{} {}", o.id, o.status));
+            bar.inc(1);
+            let mut g = gallery.lock().expect("no gallery update panicked");
+            match (o.status, &o.error) {
+                ("done" | "skipped", _) => g.done(&o.id),
+                ("failed", Some(e)) => g.failed(&o.id, e),
+                _ => {}
+            }
+            if let Err(e) = g.write(false) {
+                bar.println(format!("warning: {e}"));
+            }
+        },
+    );
     bar.finish();
     gallery.into_inner().expect("no gallery update panicked").write(true)?;
     let summary = args.out.join("summary.json");
@@ -254,5 +323,11 @@ fn print_table(outcomes: &[Outcome]) {
     }
     let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();
     let review = outcomes.iter().filter(|o| !o.review.is_empty()).count();
-    println!("{} done, {} skipped, {} failed, {} locked by another run; {review} need review", count("done"), count("skipped"), count("failed"), count("locked"));
+    println!(
+        "{} done, {} skipped, {} failed, {} locked by another run; {review} need review",
+        count("done"),
+        count("skipped"),
+        count("failed"),
+        count("locked")
+    );
 }

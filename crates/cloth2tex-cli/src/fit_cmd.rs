@@ -12,6 +12,7 @@ use cloth2tex_mesh::BuildOptions;
 use cloth2tex_synthetic::{pattern_texture, Scene};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::drape_args::{summary, with_progress, DrapeArgs};
 use crate::inpaint_args::InpaintArgs;
 use crate::page_args::PageArgs;
 
@@ -96,6 +97,13 @@ pub struct FitArgs {
     /// Phase II: inpainting.
     #[command(flatten)]
     inpaint: InpaintArgs,
+    /// Also drape the garment on this body (as `cloth2tex drape --body`),
+    /// into the folder's `tryon/`.
+    #[arg(long, value_name = "BODY")]
+    drape: Option<String>,
+    /// With --drape: the body and the garment's size.
+    #[command(flatten)]
+    drape_args: DrapeArgs,
     /// The HTML page.
     #[command(flatten)]
     page: PageArgs,
@@ -119,9 +127,19 @@ pub fn run(args: FitArgs) -> Result<()> {
         TextureArg::Bake => TextureMethod::Bake,
         TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
     };
-    let fit = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
+    let fit =
+        FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
     fit.check()?;
     let options = Options { fit, inpaint: args.inpaint.inpaint()? };
+    // The body and the cut are checked before the fit's seconds are spent.
+    let drape = match &args.drape {
+        Some(_) if args.template.is_some() => {
+            bail!("--drape drapes built-in categories only (their sewing patterns give the cloth its rest state), not --template")
+        }
+        Some(spec) => Some((args.drape_args.body(spec)?, args.drape_args.options()?)),
+        None if args.drape_args != DrapeArgs::default() => bail!("the body and garment-size flags go with --drape BODY"),
+        None => None,
+    };
     let start = Instant::now();
     let show = Show { bars: !args.quiet, warnings: true };
     let (name, garment) = staged(&args.out, |dir| -> Result<(String, Garment)> {
@@ -150,6 +168,16 @@ pub fn run(args: FitArgs) -> Result<()> {
         let mut garment = fit_with_progress(&template, &photos, &options, show)?;
         garment.page = args.page.page();
         garment.write_into(dir)?;
+        if let Some((body, drape_options)) = &drape {
+            let mut tryon = with_progress(args.quiet, |progress| garment.drape(body, drape_options, progress))?;
+            tryon.page = args.page.page();
+            let tryon_dir = dir.join("tryon");
+            std::fs::create_dir_all(&tryon_dir)?;
+            tryon.write_into(&tryon_dir)?;
+            if !args.quiet {
+                println!("{}", summary(&tryon));
+            }
+        }
         Ok((template.name.clone(), garment))
     })?;
     if !args.quiet {

@@ -3,6 +3,9 @@
 
 mod batch_cmd;
 mod bench;
+mod bodies_cmd;
+mod drape_args;
+mod drape_cmd;
 mod eval_cmd;
 mod fit_cmd;
 mod inpaint_args;
@@ -34,6 +37,11 @@ enum Command {
     Templates(templates_cmd::TemplatesCommand),
     /// Fit a garment template to a front/back photo pair: textured 3D garment out.
     Fit(fit_cmd::FitArgs),
+    /// Drape a fitted garment (a folder `fit` wrote) on a body: try-on folder out.
+    Drape(drape_cmd::DrapeCmdArgs),
+    /// The built-in bodies: presets and their measurements.
+    #[command(subcommand)]
+    Bodies(bodies_cmd::BodiesCommand),
     /// Fit every pair of a manifest (CSV or JSONL), past failures, resumable, shardable.
     Batch(batch_cmd::BatchArgs),
     /// Render a template with a texture into catalog-style front/back images.
@@ -64,6 +72,8 @@ fn main() -> ExitCode {
         Command::Templates(cmd) => templates_cmd::run(cmd),
         Command::Bench(cmd) => bench::run(cmd),
         Command::Fit(args) => fit_cmd::run(args),
+        Command::Drape(args) => drape_cmd::run(args),
+        Command::Bodies(cmd) => bodies_cmd::run(cmd),
         Command::Render(args) => render_cmd::run(args),
         Command::Batch(args) => batch_cmd::run(args),
         Command::Eval(args) => eval_cmd::run(args),

@@ -16,6 +16,12 @@ pub enum Error {
     /// The inpainting model could not be loaded.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A body that cannot be made or read.
+    #[error(transparent)]
+    Body(#[from] cloth2tex_body::Error),
+    /// A garment that cannot be draped.
+    #[error(transparent)]
+    Drape(#[from] cloth2tex_tryon::Error),
     /// An input the crates below cannot tell is bad (the message names the file).
     #[error("{0}")]
     Input(String),

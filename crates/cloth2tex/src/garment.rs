@@ -8,8 +8,8 @@ use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_mesh::{io, Panel, Template};
 use image::{GrayImage, RgbImage, RgbaImage};
 
-use crate::page::Page;
-use crate::staging::{save_png, staged};
+use crate::html::Page;
+use crate::staging::save_png;
 use crate::{Error, Options, Photo};
 
 /// Height of the overlay's thumbnail (pixels).
@@ -97,46 +97,16 @@ impl Garment {
     /// The report as written to `report.json` (with Phase II's entry).
     pub fn report_json(&self) -> serde_json::Value {
         let mut report = serde_json::to_value(&self.fit.report).expect("the report serialises");
+        // `cloth2tex drape` rebuilds the template from its name.
+        report["template"] = serde_json::json!(self.name);
         if let Some(p) = &self.inpainting {
             report["inpainting"] = serde_json::json!({"method": p.method, "delit": p.delit, "seconds": p.seconds});
         }
         report
     }
 
-    /// Writes every output into the folder `dir`, all at once: nothing of
-    /// it is left half-written on failure (see [`staged`]).
-    pub fn save(&self, dir: impl AsRef<Path>) -> Result<(), Error> {
-        staged(dir.as_ref(), |stage| self.write_into(stage))
-    }
-
-    /// Writes every output into the existing folder `dir`, file by file:
-    /// `garment.glb`, `garment.obj` (+ `.mtl`), `texture.png`,
-    /// `texture_coarse.png`, `observed_mask.png`, `provenance.png`,
-    /// `front_photo.jpg`, `back_photo.jpg`, `front_render.png`,
-    /// `back_render.png`, `overlay.png` (+ `overlay_thumb.jpg`),
-    /// `turntable.gif`, `front_mask.png`, `back_mask.png`,
-    /// `front_landmarks.json`, `back_landmarks.json`, `report.json` and
-    /// `report.html`.
-    pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
-        // The turntable (16 renders, 16 palettes) is written beside the rest.
-        let (turntable, files) = rayon::join(
-            || crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&self.fit.mesh, &self.fit.texture)),
-            || self.write_files(dir),
-        );
-        turntable?;
-        files?;
-        let glb = dir.join("garment.glb");
-        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
-        let path = dir.join("report.html");
-        std::fs::write(&path, crate::page::garment_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
-        // The report last: a folder with a report.json is a finished one.
-        let path = dir.join("report.json");
-        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
-        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
-    }
-
     /// The files of [`Garment::write_into`] but the turntable and the reports.
-    fn write_files(&self, dir: &Path) -> Result<(), Error> {
+    pub(crate) fn write_files(&self, dir: &Path) -> Result<(), Error> {
         let fit = &self.fit;
         let save = |img: &dyn Fn(&Path) -> image::ImageResult<()>, name: &str| {
             let path = dir.join(name);
@@ -148,7 +118,8 @@ impl Garment {
         save(&|p| fit.renders[1].save(p), "back_render.png")?;
         let overlay = crate::overlay::overlay(fit, &self.views);
         save(&|p| overlay.save(p), "overlay.png")?;
-        let thumb = image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
+        let thumb =
+            image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
         save(&|p| image::DynamicImage::ImageRgba8(thumb.clone()).to_rgb8().save(p), "overlay_thumb.jpg")?;
         save(&|p| crate::provenance::map(&fit.observed, &panels(&self.coarse)).save(p), "provenance.png")?;
         self.write_obj(dir, "garment")?;

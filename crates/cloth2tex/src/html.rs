@@ -113,6 +113,17 @@ figcaption{font-size:.85em;color:#555}table{border-collapse:collapse}td,th{borde
 .error{max-width:40em;overflow-wrap:anywhere}pre{white-space:pre-wrap;overflow-wrap:anywhere;background:#f4f4f4;padding:.5em}\
 model-viewer{width:512px;height:512px;background:#fff;border:1px solid #ddd}";
 
+/// What a page says beyond the garment itself.
+#[derive(Clone, Debug, Default)]
+pub struct Page {
+    /// The command line that made the garment, shown as it is.
+    pub command: Option<String>,
+    /// Path or URL of `@google/model-viewer`'s module script: with it the
+    /// page shows an interactive 3D view of `garment.glb`; without it, the
+    /// turntable.
+    pub viewer_js: Option<String>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,6 +22,7 @@
 //! (Phase I) and `cloth2tex-inpaint` (Phase II).
 
 mod error;
+mod folder;
 mod gallery;
 mod garment;
 pub mod html;
@@ -32,17 +33,23 @@ mod photo;
 mod provenance;
 mod side_by_side;
 pub mod staging;
+mod tryon;
 mod turntable;
 
+pub use cloth2tex_body::{
+    choose as choose_body, preset as body_preset, Body, Chosen as ChosenBody, MeasurementRequest, PRESETS as BODY_PRESETS, RANGES_CM as BODY_RANGES_CM,
+};
 pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, TextureSize, View};
 pub use cloth2tex_mesh::{BuildOptions, Template};
+pub use cloth2tex_tryon::{DrapeOptions, GarmentSize, Sizing};
 pub use error::Error;
 pub use gallery::Gallery;
 pub use garment::{panels, Garment, Inpainting};
-pub use page::Page;
+pub use html::Page;
 pub use options::{Inpaint, Options};
 pub use photo::Photo;
 pub use side_by_side::photos_side_by_side;
+pub use tryon::{body_picture, TryOn};
 
 /// The built-in template of a garment category (`tshirt`, `dress`, ...;
 /// [`categories`] lists them), built with the default options.

@@ -1,19 +1,9 @@
-//! `report.html`: one offline page per garment, to look at rather than read.
+//! `report.html` and `tryon.html`: one offline page per garment or try-on,
+//! to look at rather than read.
 
 use crate::html::{escape, figure, open, CLOSE};
 use crate::provenance::{FROM_PHOTOS, INPAINTED, OUTSIDE};
-use crate::Garment;
-
-/// What the page says beyond the garment itself.
-#[derive(Clone, Debug, Default)]
-pub struct Page {
-    /// The command line that made the garment, shown as it is.
-    pub command: Option<String>,
-    /// Path or URL of `@google/model-viewer`'s module script: with it the
-    /// page shows an interactive 3D view of `garment.glb`; without it, the
-    /// turntable.
-    pub viewer_js: Option<String>,
-}
+use crate::{Garment, TryOn};
 
 /// The page of `garment`, for its output folder (files by relative path;
 /// `glb`, the bytes of `garment.glb`, inline for the 3D viewer, which
@@ -98,4 +88,54 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
 
 fn swatch(c: image::Rgba<u8>) -> String {
     format!("<span style=\"background:rgb({},{},{})\"></span>", c[0], c[1], c[2])
+}
+
+/// The page of a try-on, for its output folder (`glb`: the bytes of
+/// `tryon.glb`, inline for the 3D viewer).
+pub fn tryon_page(tryon: &TryOn, glb: &[u8]) -> String {
+    let (d, body) = (&tryon.drape, &tryon.body.body);
+    let viewer = tryon.page.viewer_js.as_deref().map(|js| format!("<script type=\"module\" src=\"{}\"></script>\n", escape(js)));
+    let mut p = open(&format!("cloth2tex: {} on {}", tryon.name, body.name), viewer.as_deref().unwrap_or(""));
+    p += &format!("<h1>{} on {}</h1>\n", escape(&tryon.name), escape(&body.name));
+    p += &if d.review.is_empty() {
+        "<p class=\"ok\">Every drape check passed.</p>\n".to_string()
+    } else {
+        format!("<p class=\"review\"><b>Needs a look:</b> {}</p>\n", escape(&d.review.join("; ")))
+    };
+    p += "<h2>Draped</h2>\n";
+    p += &figure("front_render.png", "front", Some(320));
+    p += &figure("back_render.png", "back", Some(320));
+    p += "<h2>In 3D</h2>\n";
+    if tryon.page.viewer_js.is_some() {
+        p += &format!(
+            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" camera-controls auto-rotate alt=\"the garment on the body\"></model-viewer>\n",
+            crate::html::base64(glb)
+        );
+    }
+    p += &figure("turntable.gif", "turntable", Some(256));
+    p += "<p><a href=\"tryon.glb\">tryon.glb</a> (body and garment) and <a href=\"garment_draped.glb\">garment_draped.glb</a> open in any glTF viewer.</p>\n";
+    p += "<h2>Figures</h2>\n<table>\n";
+    let m = &body.measurements;
+    let c = &d.checks;
+    let mut rows = vec![
+        ("body: height, chest, waist, hips".to_string(), format!("{:.0} / {:.0} / {:.0} / {:.0} cm", m.height_cm, m.chest_cm, m.waist_cm, m.hips_cm)),
+        ("garment girth over the body's".to_string(), format!("{:.0} cm over {:.0} cm", d.cut.garment_girth_cm, d.cut.body_girth_cm)),
+        ("substeps, settled".to_string(), format!("{}, {}", d.outcome.steps, if d.outcome.settled { "yes" } else { "no" })),
+        ("deepest into the body".to_string(), format!("{:.1} mm", c.deepest_penetration_m * 1000.0)),
+        ("stretch: median, 95th percentile".to_string(), format!("{:.1}%, {:.1}%", c.stretch_median * 100.0, c.stretch_p95 * 100.0)),
+        ("edges through the garment".to_string(), c.crossings.to_string()),
+        ("seconds".to_string(), format!("{:.1} s", d.seconds)),
+    ];
+    if let Some(matched) = &tryon.body.matched {
+        rows.extend(matched.residuals().into_iter().map(|(n, asked, got)| (format!("{n}: asked, built"), format!("{asked:.0} cm, {got:.1} cm"))));
+    }
+    for (k, v) in rows {
+        p += &format!("<tr><th>{}</th><td>{}</td></tr>\n", escape(&k), escape(&v));
+    }
+    p += "</table>\n";
+    if let Some(c) = &tryon.page.command {
+        p += &format!("<h2>Command</h2>\n<pre>{}</pre>\n", escape(c));
+    }
+    p += "<p>Every figure: <a href=\"report.json\">report.json</a>.</p>\n";
+    p + CLOSE
 }

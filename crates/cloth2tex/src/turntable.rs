@@ -44,7 +44,7 @@ pub fn views(mesh: &Mesh, texture: &RgbaImage) -> Vec<RgbaImage> {
 }
 
 /// `img` composited over white, opaque.
-fn on_white(img: &RgbaImage) -> RgbaImage {
+pub(crate) fn on_white(img: &RgbaImage) -> RgbaImage {
     RgbaImage::from_fn(img.width(), img.height(), |x, y| {
         let p = img.get_pixel(x, y);
         let a = p[3] as f32 / 255.0;
@@ -56,7 +56,9 @@ fn on_white(img: &RgbaImage) -> RgbaImage {
 /// Writes `views` as an endlessly looping animated GIF at `path` (each
 /// view quantised to its own palette, the views in parallel).
 pub fn write_gif(path: &Path, views: Vec<RgbaImage>) -> Result<(), Error> {
-    let Some(first) = views.first() else { return Ok(()) };
+    let Some(first) = views.first() else {
+        return Ok(());
+    };
     let size = |n: u32| u16::try_from(n).map_err(|_| Error::write(path, format!("a view of {n} pixels is too large for a GIF")));
     let (w, h) = (size(first.width())?, size(first.height())?);
     let frames: Vec<gif::Frame<'static>> = views

@@ -1,5 +1,6 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
+mod drape;
 pub mod fit;
 mod inpaint;
 mod inpaint_real;
@@ -122,6 +123,24 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Drape every template on every preset body: steps, seconds,
+    /// penetration, stretch, crossings (targets: 2 mm, 5%, 0), and the cost
+    /// per vertex and substep.
+    Drape {
+        /// Templates, comma separated, or `all`.
+        #[arg(long, default_value = "all")]
+        templates: String,
+        /// Preset bodies, comma separated, or `all`.
+        #[arg(long, default_value = "all")]
+        bodies: String,
+        /// Vertices of each template, comma separated (each count a run of
+        /// its own: how the cost grows with the vertex count).
+        #[arg(long, value_delimiter = ',', default_value = "8000")]
+        vertices: Vec<usize>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time the differentiable raster ops and the renderer on a 16k-face template.
     Raster {
         /// Repetitions (1-1000); the median is reported.
@@ -208,8 +227,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             let total: f64 = per.iter().map(|(_, t)| t).sum();
             if json {
-                let map: serde_json::Map<String, serde_json::Value> =
-                    per.iter().map(|(n, t)| (format!("{n}_ms"), (*t).into())).collect();
+                let map: serde_json::Map<String, serde_json::Value> = per.iter().map(|(n, t)| (format!("{n}_ms"), (*t).into())).collect();
                 println!("{}", serde_json::json!({ "templates": map, "total_ms": total }));
             } else {
                 for (n, t) in &per {
@@ -222,11 +240,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
         BenchCommand::Fit(args) => catalog(args, false),
         BenchCommand::Auto(args) => catalog(args, true),
         BenchCommand::Synthetic { templates, seeds, keep, steps, optimizer, json } => {
-            let names: Vec<String> = if templates == "all" {
-                library::names().iter().map(|n| n.to_string()).collect()
-            } else {
-                templates.split(',').map(|s| s.trim().to_string()).collect()
-            };
+            let names = list(&templates, || library::names().iter().map(|n| n.to_string()).collect());
             let scratch = keep.clone().unwrap_or_else(|| std::env::temp_dir().join(format!("cloth2tex-bench-synthetic-{}", std::process::id())));
             let config = cloth2tex_fit::FitConfig { steps, optimizer, ..Default::default() };
             let rows = synthetic::run(&names, seeds, &config, &scratch, |r| {
@@ -266,7 +280,10 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     println!("{:<28} {:<26} mask IoU {:.3} {:.3}  {:.2} s  {flag}", r.pair, r.kind, r.mask_iou[0], r.mask_iou[1], r.seconds);
                 }
             })?;
-            let sets = [("catalog", segment::summary(rows.iter().filter(|r| r.kind == "catalog"))), ("composite", segment::summary(rows.iter().filter(|r| r.kind != "catalog")))];
+            let sets = [
+                ("catalog", segment::summary(rows.iter().filter(|r| r.kind == "catalog"))),
+                ("composite", segment::summary(rows.iter().filter(|r| r.kind != "catalog"))),
+            ];
             if json {
                 println!("{}", serde_json::json!({"rows": rows, "catalog": sets[0].1, "composite": sets[1].1}));
             } else {
@@ -348,11 +365,46 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
+        BenchCommand::Drape { templates, bodies, vertices, json } => {
+            let names = list(&templates, || library::names().iter().map(|n| n.to_string()).collect());
+            let bodies = list(&bodies, || cloth2tex::BODY_PRESETS.iter().map(|p| p.name.to_string()).collect());
+            let mut rows = Vec::new();
+            for &v in &vertices {
+                if !(500..=100_000).contains(&v) {
+                    anyhow::bail!("--vertices {v}: a template has 500-100000 vertices");
+                }
+                rows.extend(drape::run(&names, &bodies, v, |r| {
+                    if !json {
+                        let flag = if r.review.is_empty() { "ok".to_string() } else { format!("REVIEW: {}", r.review.join("; ")) };
+                        println!(
+                            "{:<12} {:<9} {:>6} v {:>5} steps {:>5.1} s  inside {:>4.1} mm  stretch {:>4.1}% p95 {:>4.1}%  crossings {:>3}  {:>5.3} us/vertex/step  {flag}",
+                            r.template, r.body, r.vertices, r.steps, r.seconds, r.penetration_mm, r.stretch_median_pct, r.stretch_p95_pct, r.crossings, r.us_per_vertex_step
+                        );
+                    }
+                })?);
+            }
+            let worst = |f: &dyn Fn(&drape::Row) -> f32| rows.iter().map(f).fold(0.0f32, f32::max);
+            let (inside, p95) = (worst(&|r| r.penetration_mm), worst(&|r| r.stretch_p95_pct));
+            let crossings: usize = rows.iter().map(|r| r.crossings).sum();
+            let passed = rows.iter().filter(|r| r.review.is_empty()).count();
+            let seconds = median(rows.iter().map(|r| r.seconds).collect());
+            if json {
+                println!(
+                    "{}",
+                    serde_json::json!({"rows": rows, "worst_penetration_mm": inside, "worst_stretch_p95_pct": p95, "crossings": crossings, "passed": passed, "median_seconds": seconds})
+                );
+            } else {
+                println!(
+                    "{passed} of {} drapes passed; worst: {inside:.1} mm inside (target 2), stretch p95 {p95:.1}% (target 5), {crossings} crossings in all (target 0); median {seconds:.1} s per drape",
+                    rows.len()
+                );
+            }
+            Ok(())
+        }
         BenchCommand::Raster { runs, json } => {
             let figures = raster::run(runs)?;
             if json {
-                let map: serde_json::Map<String, serde_json::Value> =
-                    figures.rows.iter().map(|(k, v)| (k.to_string(), (*v).into())).collect();
+                let map: serde_json::Map<String, serde_json::Value> = figures.rows.iter().map(|(k, v)| (k.to_string(), (*v).into())).collect();
                 println!("{}", serde_json::Value::Object(map));
             } else {
                 println!("{} faces, Flex backend, sigma {} px^2, median of {runs} runs:", figures.faces, raster::SIGMA);
@@ -362,6 +414,15 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             Ok(())
         }
+    }
+}
+
+/// The comma-separated names of `arg`, or `all()` for `all`.
+fn list(arg: &str, all: impl FnOnce() -> Vec<String>) -> Vec<String> {
+    if arg == "all" {
+        all()
+    } else {
+        arg.split(',').map(|s| s.trim().to_string()).collect()
     }
 }
 
@@ -434,6 +495,8 @@ fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
 /// Fits every pair of a catalog folder with its masks and landmarks (the
 /// default configuration) and returns the figures per pair as JSON.
 pub fn real_pairs(root: &std::path::Path) -> Result<serde_json::Value> {
-    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, &fit::Distortion::default(), None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
+    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, &fit::Distortion::default(), None, |r| {
+        eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1])
+    })?;
     Ok(serde_json::to_value(rows)?)
 }

@@ -4,8 +4,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use glam::Vec3;
+use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 
 use crate::blendshapes::Blendshape;
 use crate::mesh::Mesh;
@@ -44,11 +44,7 @@ impl Builder {
         type_: json::accessor::Type,
         bounds: Option<(Vec3, Vec3)>,
     ) -> json::Index<json::accessor::Accessor> {
-        let target = if component == json::accessor::ComponentType::U32 {
-            json::buffer::Target::ElementArrayBuffer
-        } else {
-            json::buffer::Target::ArrayBuffer
-        };
+        let target = if component == json::accessor::ComponentType::U32 { json::buffer::Target::ElementArrayBuffer } else { json::buffer::Target::ArrayBuffer };
         let view = self.view(data, Some(target));
         self.root.push(json::accessor::Accessor {
             buffer_view: Some(view),
@@ -76,11 +72,9 @@ impl Builder {
 /// The glTF extension of materials that viewers must not light.
 pub const UNLIT: &str = "KHR_materials_unlit";
 
-/// Writes `mesh` as a .glb; `texture_png` (PNG bytes) becomes the base
-/// colour texture of an unlit material (`KHR_materials_unlit`: the texture
-/// is baked from photos, which already hold the light) and `blendshapes`
-/// become named morph targets.
-pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: Option<&[u8]>) -> Result<(), Error> {
+/// Adds `part`'s mesh, material and node to `b`.
+fn add_part(b: &mut Builder, part: &Part) -> json::Index<json::Node> {
+    let (mesh, blendshapes) = (part.mesh, part.blendshapes);
     // glTF needs one index per vertex: split welded vertices at UV seams.
     let mut corner_of: HashMap<(u32, u32), u32> = HashMap::new();
     let mut source = Vec::new();
@@ -101,8 +95,6 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
     let positions = gather(&|p, _| mesh.positions[p as usize]);
     let vnormals = gather(&|p, _| normals[p as usize]);
 
-    let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
-    b.root.asset.generator = Some("cloth2tex".into());
     let pos = b.vec3s(&positions);
     let nrm = b.vec3s(&vnormals);
     let uv_bytes: Vec<u8> = source
@@ -113,7 +105,7 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
         })
         .flat_map(f32::to_le_bytes)
         .collect();
-    let uv = b.accessor(&uv_bytes, source.len(), json::accessor::ComponentType::F32, json::accessor::Type::Vec2, None);
+    let uv = part.texture_png.map(|_| b.accessor(&uv_bytes, source.len(), json::accessor::ComponentType::F32, json::accessor::Type::Vec2, None));
     let idx_bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
     let idx = b.accessor(&idx_bytes, indices.len(), json::accessor::ComponentType::U32, json::accessor::Type::Scalar, None);
     let targets: Vec<json::mesh::MorphTarget> = blendshapes
@@ -124,42 +116,50 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
         })
         .collect();
 
-    let material = texture_png.map(|png| {
-        let view = b.view(png, None);
-        let image = b.root.push(json::Image {
-            buffer_view: Some(view),
-            mime_type: Some(json::image::MimeType("image/png".into())),
-            name: Some("texture".into()),
-            uri: None,
-            extensions: None,
-            extras: Default::default(),
-        });
-        let texture = b.root.push(json::Texture {
-            name: None,
-            sampler: None,
-            source: image,
-            extensions: None,
-            extras: Default::default(),
-        });
-        let mut m = json::Material { double_sided: true, name: Some("garment".into()), ..Default::default() };
-        m.pbr_metallic_roughness.base_color_texture =
-            Some(json::texture::Info { index: texture, tex_coord: 0, extensions: None, extras: Default::default() });
-        m.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.0);
-        m.extensions = Some(json::extensions::material::Material { unlit: Some(json::extensions::material::Unlit {}), ..Default::default() });
-        b.root.extensions_used.push(UNLIT.into());
-        b.root.push(m)
-    });
+    let material = match (part.texture_png, part.colour) {
+        (Some(png), _) => Some({
+            let view = b.view(png, None);
+            let image = b.root.push(json::Image {
+                buffer_view: Some(view),
+                mime_type: Some(json::image::MimeType("image/png".into())),
+                name: Some("texture".into()),
+                uri: None,
+                extensions: None,
+                extras: Default::default(),
+            });
+            let texture = b.root.push(json::Texture { name: None, sampler: None, source: image, extensions: None, extras: Default::default() });
+            let mut m = json::Material { double_sided: true, name: Some(part.name.into()), ..Default::default() };
+            m.pbr_metallic_roughness.base_color_texture =
+                Some(json::texture::Info { index: texture, tex_coord: 0, extensions: None, extras: Default::default() });
+            m.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.0);
+            m.extensions = Some(json::extensions::material::Material { unlit: Some(json::extensions::material::Unlit {}), ..Default::default() });
+            if !b.root.extensions_used.iter().any(|e| e == UNLIT) {
+                b.root.extensions_used.push(UNLIT.into());
+            }
+            b.root.push(m)
+        }),
+        (None, Some(colour)) => Some({
+            let mut m = json::Material { name: Some(part.name.into()), ..Default::default() };
+            m.pbr_metallic_roughness.base_color_factor = json::material::PbrBaseColorFactor(colour);
+            m.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.0);
+            m.pbr_metallic_roughness.roughness_factor = json::material::StrengthFactor(0.8);
+            b.root.push(m)
+        }),
+        (None, None) => None,
+    };
 
     let mut attributes = std::collections::BTreeMap::new();
     attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
     attributes.insert(Valid(json::mesh::Semantic::Normals), nrm);
-    attributes.insert(Valid(json::mesh::Semantic::TexCoords(0)), uv);
+    if let Some(uv) = uv {
+        attributes.insert(Valid(json::mesh::Semantic::TexCoords(0)), uv);
+    }
     let names: Vec<&str> = blendshapes.iter().map(|s| s.name.as_str()).collect();
     let extras = serde_json::value::to_raw_value(&serde_json::json!({ "targetNames": names })).ok();
     let gmesh = b.root.push(json::Mesh {
         extensions: None,
         extras: extras.filter(|_| !names.is_empty()),
-        name: Some("garment".into()),
+        name: Some(part.name.into()),
         primitives: vec![json::mesh::Primitive {
             attributes,
             extensions: None,
@@ -171,8 +171,40 @@ pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: 
         }],
         weights: (!blendshapes.is_empty()).then(|| vec![0.0; blendshapes.len()]),
     });
-    let node = b.root.push(json::Node { mesh: Some(gmesh), name: Some("garment".into()), ..Default::default() });
-    let scene = b.root.push(json::Scene { extensions: None, extras: Default::default(), name: None, nodes: vec![node] });
+    b.root.push(json::Node { mesh: Some(gmesh), name: Some(part.name.into()), ..Default::default() })
+}
+
+/// One mesh of a scene written by [`write_scene`].
+pub struct Part<'a> {
+    /// The node's and mesh's name.
+    pub name: &'a str,
+    /// The mesh (its UVs are written only with a texture).
+    pub mesh: &'a Mesh,
+    /// Named morph targets.
+    pub blendshapes: &'a [Blendshape],
+    /// PNG bytes of the base colour texture of an unlit material
+    /// (`KHR_materials_unlit`: the texture is baked from photos, which
+    /// already hold the light).
+    pub texture_png: Option<&'a [u8]>,
+    /// Without a texture: the linear RGBA colour of a lit, rough material
+    /// (none: no material).
+    pub colour: Option<[f32; 4]>,
+}
+
+/// Writes `mesh` as a .glb; `texture_png` (PNG bytes) becomes the base
+/// colour texture of an unlit material (`KHR_materials_unlit`: the texture
+/// is baked from photos, which already hold the light) and `blendshapes`
+/// become named morph targets.
+pub fn write(path: &Path, mesh: &Mesh, blendshapes: &[Blendshape], texture_png: Option<&[u8]>) -> Result<(), Error> {
+    write_scene(path, &[Part { name: "garment", mesh, blendshapes, texture_png, colour: None }])
+}
+
+/// Writes `parts` as the nodes of one scene in a .glb.
+pub fn write_scene(path: &Path, parts: &[Part]) -> Result<(), Error> {
+    let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
+    b.root.asset.generator = Some("cloth2tex".into());
+    let nodes: Vec<_> = parts.iter().map(|part| add_part(&mut b, part)).collect();
+    let scene = b.root.push(json::Scene { extensions: None, extras: Default::default(), name: None, nodes });
     b.root.scene = Some(scene);
     while !b.bin.len().is_multiple_of(4) {
         b.bin.push(0);
