@@ -2,11 +2,7 @@
 
 mod common;
 
-use common::{rendered_pair, run, shared, tmp};
-
-fn json(path: &std::path::Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
-}
+use common::{json, rendered_pair, run, shared, tmp};
 
 #[test]
 fn batch_continues_past_failures_skips_done_items_and_shards() {

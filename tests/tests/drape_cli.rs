@@ -5,11 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_fails_with, assert_valid_gltf, rendered_pair, run, tmp};
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
-}
+use common::{assert_fails_with, assert_valid_gltf, json, rendered_pair, run, tmp};
 
 fn ok(out: &std::process::Output) {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -22,20 +22,33 @@ impl Garment {
     /// `front_landmarks.json`, `back_landmarks.json`, `report.json` and
     /// `report.html`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
-        // The turntable (16 renders, 16 palettes) is written beside the rest.
-        let (turntable, files) = rayon::join(
-            || crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&self.fit.mesh, &self.fit.texture)),
-            || self.write_files(dir),
-        );
-        turntable?;
-        files?;
-        let glb = dir.join("garment.glb");
-        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
-        let path = dir.join("report.html");
-        std::fs::write(&path, crate::page::garment_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
-        // The report last: a folder with a report.json is a finished one.
-        let path = dir.join("report.json");
-        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
-        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
+        let views = crate::turntable::views(&self.fit.mesh, &self.fit.texture);
+        finish_folder(dir, views, || self.write_files(dir), &self.page, ("garment.glb", "report.html"), |glb| crate::page::garment_page(self, glb), &self.report_json())
     }
+}
+
+/// The common end of an output folder: the turntable of `views` written
+/// beside `files`, then the page `html.1` (with the GLB `html.0` inline
+/// when the page has a 3D viewer) and, last, `report.json`: a folder with
+/// a report is a finished one.
+pub(crate) fn finish_folder(
+    dir: &Path,
+    views: Vec<image::RgbaImage>,
+    files: impl FnOnce() -> Result<(), Error> + Send,
+    page: &crate::Page,
+    html: (&str, &str),
+    make_page: impl FnOnce(&[u8]) -> String,
+    report: &serde_json::Value,
+) -> Result<(), Error> {
+    // The turntable (16 renders, 16 palettes) is written beside the rest.
+    let (turntable, files) = rayon::join(|| crate::turntable::write_gif(&dir.join("turntable.gif"), views), files);
+    turntable?;
+    files?;
+    let glb = dir.join(html.0);
+    let glb = if page.viewer_js.is_some() { std::fs::read(&glb).map_err(|e| Error::write(&glb, e))? } else { Vec::new() };
+    let path = dir.join(html.1);
+    std::fs::write(&path, make_page(&glb)).map_err(|e| Error::write(&path, e))?;
+    let path = dir.join("report.json");
+    let text = serde_json::to_string_pretty(report).expect("JSON values serialise");
+    std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
 }

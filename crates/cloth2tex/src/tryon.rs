@@ -155,19 +155,9 @@ impl TryOn {
     /// (last) into the existing folder `dir`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
         let (scene, atlas) = self.scene();
-        let (turntable, files) = rayon::join(
-            || crate::turntable::write_gif(&dir.join("turntable.gif"), crate::turntable::views(&scene, &atlas)),
-            || self.write_files(dir, &scene, &atlas),
-        );
-        turntable?;
-        files?;
-        let glb_path = dir.join("tryon.glb");
-        let glb = if self.page.viewer_js.is_some() { std::fs::read(&glb_path).map_err(|e| Error::write(&glb_path, e))? } else { Vec::new() };
-        let path = dir.join("tryon.html");
-        std::fs::write(&path, crate::page::tryon_page(self, &glb)).map_err(|e| Error::write(&path, e))?;
-        let path = dir.join("report.json");
-        let text = serde_json::to_string_pretty(&self.report_json()).expect("JSON values serialise");
-        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
+        let views = crate::turntable::views(&scene, &atlas);
+        let files = || self.write_files(dir, &scene, &atlas);
+        crate::folder::finish_folder(dir, views, files, &self.page, ("tryon.glb", "tryon.html"), |glb| crate::page::tryon_page(self, glb), &self.report_json())
     }
 
     fn write_files(&self, dir: &Path, scene: &Mesh, atlas: &RgbaImage) -> Result<(), Error> {

@@ -74,6 +74,11 @@ pub fn shared() -> Option<PathBuf> {
     }
 }
 
+/// The JSON file at `path`, parsed.
+pub fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}
+
 /// Asserts a failed run with a one-line error mentioning every `needle`.
 pub fn assert_fails_with(out: &Output, needles: &[&str]) {
     let err = String::from_utf8_lossy(&out.stderr);
