@@ -22,18 +22,18 @@ impl Garment {
     /// `front_landmarks.json`, `back_landmarks.json`, `report.json` and
     /// `report.html`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
-        let views = crate::turntable::views(&self.fit.mesh, &self.fit.texture);
+        let views = || crate::turntable::views(&self.fit.mesh, &self.fit.texture);
         finish_folder(dir, views, || self.write_files(dir), &self.page, ("garment.glb", "report.html"), |glb| crate::page::garment_page(self, glb), &self.report_json())
     }
 }
 
-/// The common end of an output folder: the turntable of `views` written
-/// beside `files`, then the page `html.1` (with the GLB `html.0` inline
+/// The common end of an output folder: the turntable of the `views` drawn
+/// and written beside `files`, then the page `html.1` (with the GLB `html.0` inline
 /// when the page has a 3D viewer) and, last, `report.json`: a folder with
 /// a report is a finished one.
 pub(crate) fn finish_folder(
     dir: &Path,
-    views: Vec<image::RgbaImage>,
+    views: impl FnOnce() -> Vec<image::RgbaImage> + Send,
     files: impl FnOnce() -> Result<(), Error> + Send,
     page: &crate::Page,
     html: (&str, &str),
@@ -41,7 +41,7 @@ pub(crate) fn finish_folder(
     report: &serde_json::Value,
 ) -> Result<(), Error> {
     // The turntable (16 renders, 16 palettes) is written beside the rest.
-    let (turntable, files) = rayon::join(|| crate::turntable::write_gif(&dir.join("turntable.gif"), views), files);
+    let (turntable, files) = rayon::join(|| crate::turntable::write_gif(&dir.join("turntable.gif"), views()), files);
     turntable?;
     files?;
     let glb = dir.join(html.0);

@@ -117,11 +117,6 @@ impl TryOn {
         json
     }
 
-    /// The body as a mesh of this crate (one UV, no texture).
-    fn body_mesh(&self) -> Mesh {
-        mesh_of(&self.body.body)
-    }
-
     /// Body and garment as one mesh on one texture: the garment's texture
     /// above a band of skin colour that the body's UVs point into.
     pub fn scene(&self) -> (Mesh, RgbaImage) {
@@ -134,7 +129,7 @@ impl TryOn {
         for uv in &mut mesh.uvs {
             uv.y = (band as f32 + uv.y * h as f32) / total;
         }
-        let body = self.body_mesh();
+        let body = mesh_of(&self.body.body);
         let (base, uv_base) = (mesh.positions.len() as u32, mesh.uvs.len() as u32);
         mesh.positions.extend(&body.positions);
         mesh.uvs.push(Vec2::new(0.5, 0.5 * band as f32 / total));
@@ -155,7 +150,7 @@ impl TryOn {
     /// (last) into the existing folder `dir`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
         let (scene, atlas) = self.scene();
-        let views = crate::turntable::views(&scene, &atlas);
+        let views = || crate::turntable::views(&scene, &atlas);
         let files = || self.write_files(dir, &scene, &atlas);
         crate::folder::finish_folder(dir, views, files, &self.page, ("tryon.glb", "tryon.html"), |glb| crate::page::tryon_page(self, glb), &self.report_json())
     }
@@ -167,7 +162,7 @@ impl TryOn {
         let garment = io::glb::Part { name: "garment", mesh: &self.mesh, blendshapes: &[], texture_png: Some(&png), colour: None };
         io::glb::write_scene(&dir.join("garment_draped.glb"), std::slice::from_ref(&garment)).map_err(out)?;
         let skin = SKIN.map(|c| srgb_to_linear(c as f32 / 255.0));
-        let body_mesh = self.body_mesh();
+        let body_mesh = mesh_of(&self.body.body);
         let body = io::glb::Part { name: "body", mesh: &body_mesh, blendshapes: &[], texture_png: None, colour: Some([skin[0], skin[1], skin[2], 1.0]) };
         io::glb::write_scene(&dir.join("tryon.glb"), &[body, garment]).map_err(out)?;
         let (lo, hi) = scene.bounds();
