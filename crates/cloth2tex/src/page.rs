@@ -3,7 +3,7 @@
 
 use crate::html::{escape, figure, open, CLOSE};
 use crate::provenance::{FROM_PHOTOS, INPAINTED, OUTSIDE};
-use crate::{Garment, TryOn};
+use crate::{Garment, Page, TryOn};
 
 /// The page of `garment`, for its output folder (files by relative path;
 /// `glb`, the bytes of `garment.glb`, inline for the 3D viewer, which
@@ -42,19 +42,11 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
         100.0 * filled,
         swatch(OUTSIDE)
     );
-    p += "<h2>In 3D</h2>\n";
-    if garment.page.viewer_js.is_some() {
-        p += &format!(
-            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" camera-controls auto-rotate alt=\"the textured garment\"></model-viewer>\n",
-            crate::html::base64(glb)
-        );
-    }
-    p += &figure("turntable.gif", "turntable", Some(256));
+    p += &in_3d(&garment.page, glb, "the textured garment");
     if garment.page.viewer_js.is_none() {
         p += "<p>For an interactive view, give the path or URL of <code>@google/model-viewer</code>'s module (<code>--viewer-js</code>, e.g. <code>node_modules/@google/model-viewer/dist/model-viewer.min.js</code>).</p>\n";
     }
     p += "<p><a href=\"garment.glb\">garment.glb</a> opens in any glTF viewer.</p>\n";
-    p += "<h2>Figures</h2>\n<table>\n";
     let pair = |v: [f32; 2]| format!("{:.3} / {:.3}", v[0], v[1]);
     let px = |v: Option<f32>| v.map_or("-".to_string(), |e| format!("{e:.1} px"));
     let mut rows = vec![
@@ -68,10 +60,7 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
     if let Some(i) = &garment.inpainting {
         rows.push((format!("inpainting ({})", i.method), format!("{:.2} s", i.seconds)));
     }
-    for (k, v) in rows {
-        p += &format!("<tr><th>{}</th><td>{}</td></tr>\n", escape(&k), escape(&v));
-    }
-    p += "</table>\n";
+    p += &figures(&rows);
     if !r.warnings.is_empty() {
         p += "<h2>Warnings</h2>\n<ul>\n";
         for w in &r.warnings {
@@ -79,11 +68,7 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
         }
         p += "</ul>\n";
     }
-    if let Some(c) = &garment.page.command {
-        p += &format!("<h2>Command</h2>\n<pre>{}</pre>\n", escape(c));
-    }
-    p += "<p>Every figure: <a href=\"report.json\">report.json</a>.</p>\n";
-    p + CLOSE
+    p + &ending(&garment.page)
 }
 
 fn swatch(c: image::Rgba<u8>) -> String {
@@ -105,16 +90,8 @@ pub fn tryon_page(tryon: &TryOn, glb: &[u8]) -> String {
     p += "<h2>Draped</h2>\n";
     p += &figure("front_render.png", "front", Some(320));
     p += &figure("back_render.png", "back", Some(320));
-    p += "<h2>In 3D</h2>\n";
-    if tryon.page.viewer_js.is_some() {
-        p += &format!(
-            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" camera-controls auto-rotate alt=\"the garment on the body\"></model-viewer>\n",
-            crate::html::base64(glb)
-        );
-    }
-    p += &figure("turntable.gif", "turntable", Some(256));
+    p += &in_3d(&tryon.page, glb, "the garment on the body");
     p += "<p><a href=\"tryon.glb\">tryon.glb</a> (body and garment) and <a href=\"garment_draped.glb\">garment_draped.glb</a> open in any glTF viewer.</p>\n";
-    p += "<h2>Figures</h2>\n<table>\n";
     let m = &body.measurements;
     let c = &d.checks;
     let mut rows = vec![
@@ -129,13 +106,39 @@ pub fn tryon_page(tryon: &TryOn, glb: &[u8]) -> String {
     if let Some(matched) = &tryon.body.matched {
         rows.extend(matched.residuals().into_iter().map(|(n, asked, got)| (format!("{n}: asked, built"), format!("{asked:.0} cm, {got:.1} cm"))));
     }
-    for (k, v) in rows {
-        p += &format!("<tr><th>{}</th><td>{}</td></tr>\n", escape(&k), escape(&v));
+    p += &figures(&rows);
+    p + &ending(&tryon.page)
+}
+
+/// The "In 3D" section: the interactive view of `glb` (the page's GLB's
+/// bytes) where the page has a viewer script, and the turntable.
+fn in_3d(page: &Page, glb: &[u8], alt: &str) -> String {
+    let mut p = "<h2>In 3D</h2>\n".to_string();
+    if page.viewer_js.is_some() {
+        p += &format!(
+            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" camera-controls auto-rotate alt=\"{}\"></model-viewer>\n",
+            crate::html::base64(glb),
+            escape(alt)
+        );
     }
-    p += "</table>\n";
-    if let Some(c) = &tryon.page.command {
+    p + &figure("turntable.gif", "turntable", Some(256))
+}
+
+/// The "Figures" table of (name, value) rows.
+fn figures(rows: &[(String, String)]) -> String {
+    let mut p = "<h2>Figures</h2>\n<table>\n".to_string();
+    for (k, v) in rows {
+        p += &format!("<tr><th>{}</th><td>{}</td></tr>\n", escape(k), escape(v));
+    }
+    p + "</table>\n"
+}
+
+/// A page's end: its command line where known, the link to
+/// `report.json`, and the closing tags.
+fn ending(page: &Page) -> String {
+    let mut p = String::new();
+    if let Some(c) = &page.command {
         p += &format!("<h2>Command</h2>\n<pre>{}</pre>\n", escape(c));
     }
-    p += "<p>Every figure: <a href=\"report.json\">report.json</a>.</p>\n";
-    p + CLOSE
+    p + "<p>Every figure: <a href=\"report.json\">report.json</a>.</p>\n" + CLOSE
 }
