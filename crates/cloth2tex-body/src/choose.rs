@@ -20,13 +20,18 @@ pub struct Chosen {
 pub fn choose(spec: &str, request: &MeasurementRequest, landmarks: Option<&Path>) -> Result<Chosen, Error> {
     let asked = *request != MeasurementRequest::default();
     if let Some(gender) = Gender::parse(spec) {
-        let m = matching(gender, request)?;
-        return Ok(Chosen { body: m.body.clone(), matched: Some(m) });
+        let (body, m) = matching(gender, request)?;
+        return Ok(Chosen { body, matched: Some(m) });
     }
     if asked {
         return Err(Error::Request(format!("measurements (--height, --chest, --waist, --hips) go with --body female or male, not with `{spec}`")));
     }
-    let is_file = [".obj", ".glb", ".gltf"].iter().any(|e| spec.to_ascii_lowercase().ends_with(e)) || spec.contains(['/', '\\']);
-    let body = if is_file { from_file(Path::new(spec), landmarks)? } else { preset(spec)? };
+    let body = if names_a_file(spec) { from_file(Path::new(spec), landmarks)? } else { preset(spec)? };
     Ok(Chosen { body, matched: None })
+}
+
+/// Whether the body `spec` names a file (a path, or an `.obj`, `.glb` or
+/// `.gltf` name) rather than a preset or a gender.
+pub fn names_a_file(spec: &str) -> bool {
+    [".obj", ".glb", ".gltf"].iter().any(|e| spec.to_ascii_lowercase().ends_with(e)) || spec.contains(['/', '\\'])
 }

@@ -18,7 +18,7 @@ mod model;
 mod presets;
 mod slices;
 
-pub use choose::{choose, Chosen};
+pub use choose::{choose, names_a_file, Chosen};
 pub use file::from_file;
 pub use landmarks::BodyLandmarks;
 pub use matching::{matching, Match, MeasurementRequest, RANGES_CM};

@@ -23,11 +23,11 @@ pub struct MeasurementRequest {
 /// The range each measurement may take, in centimetres: (name, lowest, highest).
 pub const RANGES_CM: [(&str, f32, f32); 4] = [("height", 140.0, 210.0), ("chest", 70.0, 150.0), ("waist", 55.0, 140.0), ("hips", 75.0, 155.0)];
 
-/// A body built to measurements, and how close it came.
+/// How close a body built to measurements came.
 #[derive(Clone, Debug)]
 pub struct Match {
-    /// The body.
-    pub body: Body,
+    /// What the body built measures.
+    pub built: Measurements,
     /// The model's macro values it was built from.
     pub phenotype: Phenotype,
     /// The uniform scale applied after mixing (to reach the asked height).
@@ -39,7 +39,7 @@ pub struct Match {
 impl Match {
     /// Each asked measurement with what the body measures: (name, asked, got) in cm.
     pub fn residuals(&self) -> Vec<(&'static str, f32, f32)> {
-        let (r, m) = (&self.requested, &self.body.measurements);
+        let (r, m) = (&self.requested, &self.built);
         [("height", r.height_cm, m.height_cm), ("chest", r.chest_cm, m.chest_cm), ("waist", r.waist_cm, m.waist_cm), ("hips", r.hips_cm, m.hips_cm)]
             .into_iter()
             .filter_map(|(n, a, g)| a.map(|a| (n, a, g)))
@@ -93,8 +93,8 @@ fn scaled(mut mesh: BodyMesh, s: f32) -> BodyMesh {
     mesh
 }
 
-/// The body of `gender` that matches `request` best.
-pub fn matching(gender: Gender, request: &MeasurementRequest) -> Result<Match, Error> {
+/// The body of `gender` that matches `request` best, and how close it came.
+pub fn matching(gender: Gender, request: &MeasurementRequest) -> Result<(Body, Match), Error> {
     request.check()?;
     let average = Phenotype::average(gender).mesh();
     let marks = BodyLandmarks::find(&average)?;
@@ -147,5 +147,6 @@ pub fn matching(gender: Gender, request: &MeasurementRequest) -> Result<Match, E
     let m = quick_measure(&mesh, fractions);
     let scale = height_scale(&m, request);
     let body = Body::new("custom", scaled(mesh, scale))?;
-    Ok(Match { body, phenotype: best, scale, requested: *request })
+    let built = body.measurements;
+    Ok((body, Match { built, phenotype: best, scale, requested: *request }))
 }

@@ -23,7 +23,7 @@ fn every_preset_has_landmarks_in_order_and_plausible_measurements() {
 #[test]
 fn a_body_is_built_to_measurements_within_a_few_centimetres() {
     let ask = MeasurementRequest { height_cm: Some(170.0), chest_cm: Some(92.0), waist_cm: Some(74.0), hips_cm: Some(100.0) };
-    let m = matching(Gender::Female, &ask).unwrap();
+    let (_, m) = matching(Gender::Female, &ask).unwrap();
     for (name, asked, got) in m.residuals() {
         println!("{name}: asked {asked}, got {got:.1}");
         assert!((asked - got).abs() < 4.0, "{name}: asked {asked}, got {got}");

@@ -9,16 +9,15 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use cloth2tex::staging::{chain, staged, unwinding};
-use cloth2tex::{ChosenBody, DrapeOptions, FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
+use cloth2tex::{body_names_a_file, choose_body, ChosenBody, DrapeOptions, FitConfig, Gallery, Garment, Inpaint, Options, Page, Photo, Template, TextureSize};
 use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use crate::drape_args::DrapeArgs;
 use crate::fit_cmd::load_template;
 use crate::inpaint_args::InpaintArgs;
-use crate::item_lock::ItemLock;
 use crate::page_args::PageArgs;
+use crate::item_lock::ItemLock;
 
 /// Arguments of `cloth2tex batch`.
 #[derive(Args)]
@@ -123,32 +122,17 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
             (None, f, b) if f.is_none() || b.is_none() => bail!("{}: item {}: give `front` and `back`, or `pair`", path.display(), n + 1),
             _ => {}
         }
-        if let Some(body) = item.body.as_mut().filter(|b| is_body_file(b)) {
+        if let Some(body) = item.body.as_mut().filter(|b| body_names_a_file(b)) {
             *body = base.join(&*body).to_string_lossy().into_owned();
         }
-        for p in [
-            &mut item.front,
-            &mut item.back,
-            &mut item.pair,
-            &mut item.front_mask,
-            &mut item.back_mask,
-            &mut item.front_landmarks,
-            &mut item.back_landmarks,
-            &mut item.template,
-            &mut item.template_landmarks,
-        ]
-        .into_iter()
-        .flatten()
+        for p in [&mut item.front, &mut item.back, &mut item.pair, &mut item.front_mask, &mut item.back_mask, &mut item.front_landmarks, &mut item.back_landmarks, &mut item.template, &mut item.template_landmarks]
+            .into_iter()
+            .flatten()
         {
             *p = base.join(&*p);
         }
     }
     Ok(items)
-}
-
-/// Whether a manifest's `body` names a file (else a preset).
-fn is_body_file(body: &str) -> bool {
-    body.contains(['/', '\\']) || body.contains('.')
 }
 
 /// The bodies of a run, each built once and shared by every item that names it.
@@ -162,7 +146,7 @@ impl Bodies {
         if let Some(body) = built.get(spec) {
             return Ok(body.clone());
         }
-        let body = Arc::new(DrapeArgs::default().body(spec)?);
+        let body = Arc::new(choose_body(spec, &Default::default(), None)?);
         built.insert(spec.to_string(), body.clone());
         Ok(body)
     }
@@ -194,8 +178,7 @@ fn process(item: &Item, shared: &Shared, out: &Path, inpaint: &Inpaint, page: &P
     let id = item.id.clone().expect("ids are set when reading");
     let dir = out.join(&id);
     let start = Instant::now();
-    let outcome =
-        |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
+    let outcome = |status, iou, error, (review, warnings)| Outcome { id: id.clone(), status, iou, seconds: start.elapsed().as_secs_f64(), error, review, warnings };
     let _lock = match ItemLock::take(out, &id) {
         Ok(lock) => lock,
         Err(path) => {
@@ -280,24 +263,19 @@ pub fn run(args: BatchArgs) -> Result<()> {
     // The gallery covers every item of the folder, and follows the run.
     let gallery = std::sync::Mutex::new(Gallery::scan(&args.out));
     let shared = Shared::default();
-    let outcomes = run_queue(
-        &items,
-        args.jobs,
-        |item| process(item, &shared, &args.out, &inpaint, &page),
-        |o: &Outcome| {
-            bar.set_message(format!("{} {}", o.id, o.status));
-            bar.inc(1);
-            let mut g = gallery.lock().expect("no gallery update panicked");
-            match (o.status, &o.error) {
-                ("done" | "skipped", _) => g.done(&o.id),
-                ("failed", Some(e)) => g.failed(&o.id, e),
-                _ => {}
-            }
-            if let Err(e) = g.write(false) {
-                bar.println(format!("warning: {e}"));
-            }
-        },
-    );
+    let outcomes = run_queue(&items, args.jobs, |item| process(item, &shared, &args.out, &inpaint, &page), |o: &Outcome| {
+        bar.set_message(format!("{} {}", o.id, o.status));
+        bar.inc(1);
+        let mut g = gallery.lock().expect("no gallery update panicked");
+        match (o.status, &o.error) {
+            ("done" | "skipped", _) => g.done(&o.id),
+            ("failed", Some(e)) => g.failed(&o.id, e),
+            _ => {}
+        }
+        if let Err(e) = g.write(false) {
+            bar.println(format!("warning: {e}"));
+        }
+    });
     bar.finish();
     gallery.into_inner().expect("no gallery update panicked").write(true)?;
     let summary = args.out.join("summary.json");
@@ -323,11 +301,5 @@ fn print_table(outcomes: &[Outcome]) {
     }
     let count = |s: &str| outcomes.iter().filter(|o| o.status == s).count();
     let review = outcomes.iter().filter(|o| !o.review.is_empty()).count();
-    println!(
-        "{} done, {} skipped, {} failed, {} locked by another run; {review} need review",
-        count("done"),
-        count("skipped"),
-        count("failed"),
-        count("locked")
-    );
+    println!("{} done, {} skipped, {} failed, {} locked by another run; {review} need review", count("done"), count("skipped"), count("failed"), count("locked"));
 }

@@ -66,8 +66,8 @@ pub struct Drape {
     /// The rest state: the flat pattern at its cut size.
     #[serde(skip)]
     pub rest: Vec<Vec3>,
-    /// The particles a belt held (indices).
-    #[serde(skip)]
+    /// The particles a belt held (indices; `report.json` gives their count as `pinned`).
+    #[serde(rename = "pinned", serialize_with = "count")]
     pub pinned_vertices: Vec<usize>,
     /// Blendshape weights set to the body's pose.
     pub pose: Vec<(String, f32)>,
@@ -79,10 +79,13 @@ pub struct Drape {
     pub checks: Checks,
     /// Wall-clock seconds of the simulation (placement included).
     pub seconds: f64,
-    /// Particles held by a belt.
-    pub pinned: usize,
     /// Reasons a person should look at it (empty: every check passed).
     pub review: Vec<String>,
+}
+
+/// Serialises a list as its length.
+fn count<S: serde::Serializer>(items: &[usize], serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_u64(items.len() as u64)
 }
 
 /// Deepest the garment may lie in the body and pass (metres).
@@ -196,13 +199,12 @@ pub fn drape(
         positions: cloth.positions,
         start: placed.start,
         rest: placed.rest,
-        pinned_vertices: placed.pinned.clone(),
+        pinned_vertices: placed.pinned,
         pose: placed.pose,
         cut,
         outcome,
         checks,
         seconds: start_time.elapsed().as_secs_f64(),
-        pinned: placed.pinned.len(),
         review,
     })
 }

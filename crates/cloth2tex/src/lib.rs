@@ -37,7 +37,7 @@ mod tryon;
 mod turntable;
 
 pub use cloth2tex_body::{
-    choose as choose_body, preset as body_preset, Body, Chosen as ChosenBody, MeasurementRequest, PRESETS as BODY_PRESETS, RANGES_CM as BODY_RANGES_CM,
+    choose as choose_body, names_a_file as body_names_a_file, preset as body_preset, Body, Chosen as ChosenBody, MeasurementRequest, PRESETS as BODY_PRESETS, RANGES_CM as BODY_RANGES_CM,
 };
 pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, TextureSize, View};
 pub use cloth2tex_mesh::{BuildOptions, Template};
