@@ -127,8 +127,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         TextureArg::Bake => TextureMethod::Bake,
         TextureArg::Optimize => TextureMethod::Optimize(args.texture_steps),
     };
-    let fit =
-        FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
+    let fit = FitConfig { steps: args.steps, texture_size: args.texture_size, texture, optimizer: args.optimizer, level: !args.keep_tilt, ..Default::default() };
     fit.check()?;
     let options = Options { fit, inpaint: args.inpaint.inpaint()? };
     // The body and the cut are checked before the fit's seconds are spent.

@@ -118,8 +118,7 @@ impl Garment {
         save(&|p| fit.renders[1].save(p), "back_render.png")?;
         let overlay = crate::overlay::overlay(fit, &self.views);
         save(&|p| overlay.save(p), "overlay.png")?;
-        let thumb =
-            image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
+        let thumb = image::imageops::resize(&overlay, THUMB_HEIGHT * overlay.width() / overlay.height().max(1), THUMB_HEIGHT, image::imageops::FilterType::Triangle);
         save(&|p| image::DynamicImage::ImageRgba8(thumb.clone()).to_rgb8().save(p), "overlay_thumb.jpg")?;
         save(&|p| crate::provenance::map(&fit.observed, &panels(&self.coarse)).save(p), "provenance.png")?;
         self.write_obj(dir, "garment")?;

@@ -227,7 +227,8 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             }
             let total: f64 = per.iter().map(|(_, t)| t).sum();
             if json {
-                let map: serde_json::Map<String, serde_json::Value> = per.iter().map(|(n, t)| (format!("{n}_ms"), (*t).into())).collect();
+                let map: serde_json::Map<String, serde_json::Value> =
+                    per.iter().map(|(n, t)| (format!("{n}_ms"), (*t).into())).collect();
                 println!("{}", serde_json::json!({ "templates": map, "total_ms": total }));
             } else {
                 for (n, t) in &per {
@@ -280,10 +281,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                     println!("{:<28} {:<26} mask IoU {:.3} {:.3}  {:.2} s  {flag}", r.pair, r.kind, r.mask_iou[0], r.mask_iou[1], r.seconds);
                 }
             })?;
-            let sets = [
-                ("catalog", segment::summary(rows.iter().filter(|r| r.kind == "catalog"))),
-                ("composite", segment::summary(rows.iter().filter(|r| r.kind != "catalog"))),
-            ];
+            let sets = [("catalog", segment::summary(rows.iter().filter(|r| r.kind == "catalog"))), ("composite", segment::summary(rows.iter().filter(|r| r.kind != "catalog")))];
             if json {
                 println!("{}", serde_json::json!({"rows": rows, "catalog": sets[0].1, "composite": sets[1].1}));
             } else {
@@ -404,7 +402,8 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
         BenchCommand::Raster { runs, json } => {
             let figures = raster::run(runs)?;
             if json {
-                let map: serde_json::Map<String, serde_json::Value> = figures.rows.iter().map(|(k, v)| (k.to_string(), (*v).into())).collect();
+                let map: serde_json::Map<String, serde_json::Value> =
+                    figures.rows.iter().map(|(k, v)| (k.to_string(), (*v).into())).collect();
                 println!("{}", serde_json::Value::Object(map));
             } else {
                 println!("{} faces, Flex backend, sigma {} px^2, median of {runs} runs:", figures.faces, raster::SIGMA);
@@ -495,8 +494,6 @@ fn catalog(args: CatalogArgs, auto: bool) -> Result<()> {
 /// Fits every pair of a catalog folder with its masks and landmarks (the
 /// default configuration) and returns the figures per pair as JSON.
 pub fn real_pairs(root: &std::path::Path) -> Result<serde_json::Value> {
-    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, &fit::Distortion::default(), None, |r| {
-        eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1])
-    })?;
+    let rows = fit::run(root, &cloth2tex_fit::FitConfig::default(), false, &fit::Distortion::default(), None, |r| eprintln!("{}: IoU {:.3} {:.3}", r.pair, r.iou[0], r.iou[1]))?;
     Ok(serde_json::to_value(rows)?)
 }

@@ -44,7 +44,11 @@ impl Builder {
         type_: json::accessor::Type,
         bounds: Option<(Vec3, Vec3)>,
     ) -> json::Index<json::accessor::Accessor> {
-        let target = if component == json::accessor::ComponentType::U32 { json::buffer::Target::ElementArrayBuffer } else { json::buffer::Target::ArrayBuffer };
+        let target = if component == json::accessor::ComponentType::U32 {
+            json::buffer::Target::ElementArrayBuffer
+        } else {
+            json::buffer::Target::ArrayBuffer
+        };
         let view = self.view(data, Some(target));
         self.root.push(json::accessor::Accessor {
             buffer_view: Some(view),
