@@ -21,7 +21,7 @@ mod slices;
 pub use choose::{choose, names_a_file, Chosen};
 pub use file::from_file;
 pub use landmarks::BodyLandmarks;
-pub use matching::{matching, Match, MeasurementRequest, RANGES_CM};
+pub use matching::{matching, Match, MeasurementRequest, MATCH_TOLERANCE_CM, RANGES_CM};
 pub use model::{Gender, Phenotype};
 pub use presets::{preset, Preset, PRESETS};
 pub use slices::{Measurements, Section};

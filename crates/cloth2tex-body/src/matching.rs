@@ -36,7 +36,22 @@ pub struct Match {
     pub requested: MeasurementRequest,
 }
 
+/// Farthest a built body's measurement may lie from the asked one and
+/// count as met (cm): the built-in model's bodies reach asked
+/// measurements in its ranges within this (see the tests).
+pub const MATCH_TOLERANCE_CM: f32 = 4.0;
+
 impl Match {
+    /// One line per asked measurement the body missed by more than
+    /// [`MATCH_TOLERANCE_CM`] (empty: every one was met).
+    pub fn misses(&self) -> Vec<String> {
+        self.residuals()
+            .into_iter()
+            .filter(|(_, asked, got)| (asked - got).abs() > MATCH_TOLERANCE_CM)
+            .map(|(name, asked, got)| format!("the body's {name} is {got:.0} cm, not the {asked:.0} cm asked (no body of the model comes closer)"))
+            .collect()
+    }
+
     /// Each asked measurement with what the body measures: (name, asked, got) in cm.
     pub fn residuals(&self) -> Vec<(&'static str, f32, f32)> {
         let (r, m) = (&self.requested, &self.built);

@@ -28,6 +28,12 @@ fn a_body_is_built_to_measurements_within_a_few_centimetres() {
         println!("{name}: asked {asked}, got {got:.1}");
         assert!((asked - got).abs() < 4.0, "{name}: asked {asked}, got {got}");
     }
+    assert!(m.misses().is_empty(), "{:?}", m.misses());
+    // A chest no body of this height has is built as near as can be, and said to be missed.
+    let far = MeasurementRequest { height_cm: Some(150.0), chest_cm: Some(140.0), ..Default::default() };
+    let (_, m) = matching(Gender::Male, &far).unwrap();
+    let misses = m.misses();
+    assert!(misses.len() == 1 && misses[0].contains("chest") && misses[0].contains("140 cm"), "{misses:?}");
     let too_tall = MeasurementRequest { height_cm: Some(250.0), ..Default::default() };
     let e = matching(Gender::Male, &too_tall).unwrap_err().to_string();
     assert!(e.contains("--height") && e.contains("out of range"), "{e}");

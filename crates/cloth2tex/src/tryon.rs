@@ -78,7 +78,9 @@ impl TryOn {
             (hi.x - lo.x) / (hi.y - lo.y).max(1e-6)
         };
         let proportions = [aspect(fitted) / aspect(&template.mesh), 1.0];
-        let drape = cloth2tex_tryon::drape(template, None, proportions, &body.body, options, progress)?;
+        let mut drape = cloth2tex_tryon::drape(template, None, proportions, &body.body, options, progress)?;
+        // A body that missed an asked measurement makes the try-on one to look at.
+        drape.review.extend(body.matched.iter().flat_map(|m| m.misses()));
         let mesh = Mesh { positions: drape.positions.clone(), ..fitted.clone() };
         Ok(TryOn { name: template.name.clone(), body: body.clone(), drape, mesh, texture: texture.clone(), page: Page::default() })
     }
