@@ -182,3 +182,35 @@ fn bare_catalog_photos_fit_with_automatic_masks_and_landmarks() {
         assert!(d < 0.05 * render.width() as f64, "{label}: {d:.1} px off");
     }
 }
+
+/// Items without a category get the template their photos show
+/// (`--category auto`): the choice and every score in the report.
+#[test]
+fn items_without_a_category_get_the_template_their_photos_show() {
+    let dir = tmp("batch-auto");
+    let mut lines = Vec::new();
+    for (truth, category) in [("trousers", ""), ("tshirt", "\"category\": \"auto\", ")] {
+        std::fs::create_dir_all(dir.join(truth)).unwrap();
+        let pair = rendered_pair(&dir.join(truth), truth, 256);
+        let p = |side: &str| pair.join(side).to_string_lossy().into_owned();
+        lines.push(format!(r#"{{"id": "{truth}", "front": "{}", "back": "{}", {category}"steps": 10, "texture_size": 64}}"#, p("front.png"), p("back.png")));
+    }
+    let manifest = dir.join("items.jsonl");
+    std::fs::write(&manifest, lines.join("\n")).unwrap();
+    let out_dir = dir.join("out");
+    let out = run(&["batch", manifest.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for truth in ["trousers", "tshirt"] {
+        let r = json(&out_dir.join(truth).join("report.json"));
+        assert_eq!(r["template"], truth, "{}", r["category"]);
+        assert_eq!(r["category"]["chosen"], truth);
+        let scores = r["category"]["scores"].as_array().unwrap();
+        assert!(scores.windows(2).all(|w| w[0]["score"].as_f64() >= w[1]["score"].as_f64()), "best first");
+        assert_eq!(r["stages"][0]["name"], "category");
+    }
+    // Legs seen: only trousers and shorts compete; none seen: no trousers.
+    let trousers = json(&out_dir.join("trousers/report.json"));
+    assert_eq!(trousers["category"]["scores"].as_array().unwrap().len(), 2, "{}", trousers["category"]["scores"]);
+    let tshirt = json(&out_dir.join("tshirt/report.json"));
+    assert!(tshirt["category"]["scores"].as_array().unwrap().iter().all(|s| s["template"] != "trousers"));
+}

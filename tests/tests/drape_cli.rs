@@ -44,6 +44,8 @@ fn a_fitted_garment_drapes_on_a_preset_within_the_targets_and_again_bit_for_bit(
         "turntable.gif",
         "tryon.html",
         "report.json",
+        "tryon.usdz",
+        "garment_draped.usdz",
     ] {
         assert!(tryon.join(file).is_file(), "missing {file}");
     }
@@ -60,6 +62,8 @@ fn a_fitted_garment_drapes_on_a_preset_within_the_targets_and_again_bit_for_bit(
     assert_eq!(uv_lines(&tryon.join("garment_draped.obj")), uv_lines(&fit.join("garment.obj")));
     assert_valid_gltf(&tryon.join("tryon.glb"));
     assert_valid_gltf(&tryon.join("garment_draped.glb"));
+    common::assert_valid_usdz(&tryon.join("tryon.usdz"), &tryon.join("tryon.glb"));
+    common::assert_valid_usdz(&tryon.join("garment_draped.usdz"), &tryon.join("garment_draped.glb"));
     let (doc, _, _) = gltf::import(tryon.join("tryon.glb")).unwrap();
     assert_eq!(doc.meshes().count(), 2, "the body and the garment");
     // `drape` on the folder gives the same garment, bit for bit on a rerun

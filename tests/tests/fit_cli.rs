@@ -16,7 +16,7 @@ fn example_fit_writes_every_output() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for f in [
         "garment.obj", "garment.mtl", "texture.png", "garment.glb", "observed_mask.png", "front_render.png", "back_render.png",
-        "overlay.png", "report.json", "texture_coarse.png",
+        "overlay.png", "report.json", "texture_coarse.png", "garment.usdz",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
@@ -37,6 +37,7 @@ fn example_fit_writes_every_output() {
     let (doc, _, _) = gltf::import(dir.join("garment.glb")).unwrap();
     assert!(doc.materials().all(|m| m.unlit()) && doc.extensions_used().any(|e| e == "KHR_materials_unlit"));
     assert_valid_gltf(&dir.join("garment.glb"));
+    common::assert_valid_usdz(&dir.join("garment.usdz"), &dir.join("garment.glb"));
     // Running again into the same folder replaces the earlier outputs.
     let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet", "--inpaint", "none"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
@@ -256,4 +257,24 @@ fn a_side_by_side_image_is_cut_in_two_and_fitted() {
         &["three.png", "a third garment was found beside the two"],
     );
     assert!(!refused.exists(), "a refused pair leaves no output folder");
+}
+
+/// `--category auto` on a photo with no garment is refused as a fit with a
+/// category is: the photo is read before any template is scored.
+#[test]
+fn auto_category_refuses_a_photo_without_a_garment_as_a_category_does() {
+    let dir = tmp("auto-blank");
+    let blank = dir.join("blank.png");
+    image::RgbImage::from_pixel(256, 256, image::Rgb([255, 255, 255])).save(&blank).unwrap();
+    let b = blank.to_str().unwrap();
+    let errors: Vec<String> = ["auto", "tshirt"]
+        .iter()
+        .map(|category| {
+            let out = run(&["fit", "--front", b, "--back", b, "--category", category, "--out", dir.join(category).to_str().unwrap(), "--quiet"]);
+            assert_fails_with(&out, &["blank.png"]);
+            assert!(!dir.join(category).exists(), "no folder is left");
+            String::from_utf8_lossy(&out.stderr).into_owned()
+        })
+        .collect();
+    assert_eq!(errors[0], errors[1]);
 }

@@ -14,7 +14,7 @@ use cloth2tex_queue::{run_queue, take_shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use crate::fit_cmd::load_template;
+use crate::fit_cmd::{load_template, AUTO};
 use crate::inpaint_args::InpaintArgs;
 use crate::page_args::PageArgs;
 use crate::item_lock::ItemLock;
@@ -24,7 +24,8 @@ use crate::item_lock::ItemLock;
 pub struct BatchArgs {
     /// Manifest: `.csv` with a header row, or `.jsonl` (one JSON object per
     /// line). Fields as `fit`'s flags: `front` and `back` (or `pair`, with
-    /// an optional `back_left`), `category` or `template` +
+    /// an optional `back_left`), `category` (empty, absent or `auto`: the
+    /// photos choose the template, as `fit --category auto`) or `template` +
     /// `template_landmarks`, optional `id`, `front_mask`, `back_mask`,
     /// `front_landmarks`, `back_landmarks`, `texture_size`, `steps`, and
     /// `body` (a preset or a body file: the garment is also draped on it,
@@ -122,6 +123,9 @@ fn read_manifest(path: &Path) -> Result<Vec<Item>> {
             (None, f, b) if f.is_none() || b.is_none() => bail!("{}: item {}: give `front` and `back`, or `pair`", path.display(), n + 1),
             _ => {}
         }
+        if item.template.is_none() && item.category.as_deref().is_none_or(str::is_empty) {
+            item.category = Some(AUTO.into());
+        }
         if let Some(body) = item.body.as_mut().filter(|b| body_names_a_file(b)) {
             *body = base.join(&*body).to_string_lossy().into_owned();
         }
@@ -155,18 +159,19 @@ impl Bodies {
 /// The templates of a run, each built once (about a quarter of a second)
 /// and shared by every item that names it.
 #[derive(Default)]
-struct Templates(Mutex<HashMap<(Option<String>, Option<PathBuf>, Option<PathBuf>), Arc<Template>>>);
+struct Templates(Mutex<HashMap<(Option<String>, Option<PathBuf>, Option<PathBuf>), Option<Arc<Template>>>>);
 
 impl Templates {
-    /// The template `item` names, built on first use.
-    fn of(&self, item: &Item) -> Result<Arc<Template>> {
+    /// The template `item` names, built on first use; none where the
+    /// photos choose it (`auto`).
+    fn of(&self, item: &Item) -> Result<Option<Arc<Template>>> {
         let key = (item.category.clone(), item.template.clone(), item.template_landmarks.clone());
         // An item's panic is its own failure: the templates built stay good.
         let mut built = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         if let Some(template) = built.get(&key) {
             return Ok(template.clone());
         }
-        let template = Arc::new(load_template(key.0.as_deref(), key.1.as_deref(), key.2.as_deref())?);
+        let template = load_template(key.0.as_deref(), key.1.as_deref(), key.2.as_deref())?.map(Arc::new);
         built.insert(key, template.clone());
         Ok(template)
     }
@@ -203,7 +208,10 @@ fn process(item: &Item, shared: &Shared, out: &Path, inpaint: &Inpaint, page: &P
             _ => unreachable!("items are checked when the manifest is read"),
         };
         let options = Options { fit, inpaint: inpaint.clone() };
-        let mut garment = Garment::fit_with_events(&template, &front, &back, &options, &mut |_| {})?;
+        let mut garment = match &template {
+            Some(t) => Garment::fit_with_events(t, &front, &back, &options, &mut |_| {})?,
+            None => Garment::fit_auto(&front, &back, &options, &mut |_| {})?,
+        };
         garment.page = page.clone();
         let mut review = garment.fit.report.review.reasons.clone();
         let tryon = match &body {

@@ -38,7 +38,9 @@ pub struct FitArgs {
     /// With --pair: the back is the left (or top) one.
     #[arg(long, requires = "pair")]
     back_left: bool,
-    /// Garment category (see `templates list`).
+    /// Garment category (see `templates list`), or `auto`: the built-in
+    /// template that explains the photos best (its score and every other's
+    /// go into report.json; a close call between unlike ones asks for review).
     #[arg(long, required_unless_present_any = ["example", "template"])]
     category: Option<String>,
     /// Output folder.
@@ -148,7 +150,7 @@ pub fn run(args: FitArgs) -> Result<()> {
                 std::fs::create_dir_all(&inputs)?;
                 Scene::new(name, &[], Some(args.seed), 512)?.write_pair(&inputs, &pattern_texture(512, args.seed))?;
                 let p = |side: &str| Photo::open(inputs.join(format!("{side}.png"))).with_landmarks_file(inputs.join(format!("{side}_landmarks.json")));
-                (cloth2tex::builtin_template(name)?, [p("front"), p("back")])
+                (Some(cloth2tex::builtin_template(name)?), [p("front"), p("back")])
             }
             None => {
                 let template = load_template(args.category.as_deref(), args.template.as_deref(), args.template_landmarks.as_deref())?;
@@ -164,7 +166,7 @@ pub fn run(args: FitArgs) -> Result<()> {
                 (template, photos)
             }
         };
-        let mut garment = fit_with_progress(&template, &photos, &options, show)?;
+        let mut garment = fit_with_progress(template.as_ref(), &photos, &options, show)?;
         garment.page = args.page.page();
         garment.write_into(dir)?;
         if let Some((body, drape_options)) = &drape {
@@ -177,7 +179,7 @@ pub fn run(args: FitArgs) -> Result<()> {
                 println!("{}", summary(&tryon));
             }
         }
-        Ok((template.name.clone(), garment))
+        Ok((garment.name.clone(), garment))
     })?;
     if !args.quiet {
         let r = garment.report();
@@ -193,13 +195,18 @@ pub fn run(args: FitArgs) -> Result<()> {
     Ok(())
 }
 
-/// A built-in template by category, or the user's own mesh with its landmarks.
-pub fn load_template(category: Option<&str>, obj: Option<&Path>, landmarks: Option<&Path>) -> Result<Template> {
+/// The category that lets the photos choose the template.
+pub const AUTO: &str = "auto";
+
+/// A built-in template by category, or the user's own mesh with its
+/// landmarks; none for the category [`AUTO`].
+pub fn load_template(category: Option<&str>, obj: Option<&Path>, landmarks: Option<&Path>) -> Result<Option<Template>> {
     Ok(match (obj, landmarks, category) {
         (Some(obj), _, Some(c)) => bail!("give either the category `{c}` or the template {}, not both", obj.display()),
-        (Some(obj), Some(lm), _) => Template::from_obj(obj, lm, &BuildOptions::default())?,
-        (None, _, Some(c)) => cloth2tex::builtin_template(c)?,
-        _ => bail!("give a category, or a template mesh with its landmarks"),
+        (Some(obj), Some(lm), _) => Some(Template::from_obj(obj, lm, &BuildOptions::default())?),
+        (None, _, Some(AUTO)) => None,
+        (None, _, Some(c)) => Some(cloth2tex::builtin_template(c)?),
+        _ => bail!("give a category (or `auto`), or a template mesh with its landmarks"),
     })
 }
 
@@ -214,10 +221,10 @@ pub struct Show {
 
 /// Fits `template` to the front and back `photos` (Phase I and II), with a
 /// progress bar per stage when `show.bars`.
-pub fn fit_with_progress(template: &Template, photos: &[Photo; 2], options: &Options, show: Show) -> Result<Garment> {
+pub fn fit_with_progress(template: Option<&Template>, photos: &[Photo; 2], options: &Options, show: Show) -> Result<Garment> {
     let mut bar: Option<ProgressBar> = None;
     let style = ProgressStyle::with_template("{prefix:>11} [{bar:30}] {pos}/{len} {msg}").expect("style").progress_chars("=> ");
-    let garment = Garment::fit_with_events(template, &photos[0], &photos[1], options, &mut |e| match e {
+    let mut events = |e| match e {
         Event::Stage(name, total) => {
             if let Some(b) = bar.take() {
                 b.finish();
@@ -241,7 +248,11 @@ pub fn fit_with_progress(template: &Template, photos: &[Photo; 2], options: &Opt
         }
         Event::Warning(m) if show.warnings => eprintln!("warning: {m}"),
         Event::Warning(_) => {}
-    });
+    };
+    let garment = match template {
+        Some(t) => Garment::fit_with_events(t, &photos[0], &photos[1], options, &mut events),
+        None => Garment::fit_auto(&photos[0], &photos[1], options, &mut events),
+    };
     if let Some(b) = bar.take() {
         b.finish();
     }

@@ -9,6 +9,7 @@
 
 mod adam;
 mod bake;
+mod choose;
 mod config;
 mod deform;
 mod error;
@@ -56,6 +57,7 @@ use image::{GrayImage, RgbaImage};
 
 pub use cloth2tex_mesh::labelme::write_labelme;
 pub use cloth2tex_mesh::landmarks::VOCABULARY;
+pub use choose::{cues, Cues, TemplateScore, CHOICE_WORK_SIZE};
 pub use config::{FitConfig, Optimizer, TextureMethod, Weights, STEPS, TEXTURE_SIZES, WORK_SIZES};
 pub use error::FitError;
 pub use figures::{alpha_iou, mean_distance, photometric_error};
@@ -67,7 +69,7 @@ pub use review::Review;
 pub use texture_size::{auto_texture_size, TextureSize, AUTO_MAX, AUTO_MIN, AUTO_STEP};
 
 use frame::WorkFrame;
-use scaling::{planned_candidates, scale_in_frames, Scaled};
+use scaling::{planned_candidates, scale_in_frames, Scaled, Search};
 use silhouette::ViewTarget;
 
 /// Fits templates to photo pairs with one configuration.
@@ -88,7 +90,7 @@ impl Fitter {
     pub fn review(&self, template: &Template, front: &View, back: &View) -> Review {
         let chosen = self.inputs(template, front, back);
         let views = [&*chosen[0], &*chosen[1]];
-        let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, &mut |_| {});
+        let (_, scaled) = scale_in_frames(template, &views, self.config.work_size, Search::Full, &mut |_| {});
         review::review_views(views, [scaled.cameras[0].1, scaled.cameras[1].1])
     }
 
@@ -267,7 +269,7 @@ fn automatic_scaling(template: &Template, views: [&View; 2], work_size: u32, log
             log.warn(format!("{}: none of its landmark labels exist on template `{}`", view.source.display(), template.name));
         }
     }
-    let (frames, scaled) = scale_in_frames(template, &views, work_size, &mut *log.events);
+    let (frames, scaled) = scale_in_frames(template, &views, work_size, Search::Full, &mut *log.events);
     let Scaled { aspect, pose, template, cameras, prepared } = scaled;
     let iou = [cameras[0].1, cameras[1].1];
     let review = review::review_views(views, iou);

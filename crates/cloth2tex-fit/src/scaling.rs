@@ -119,16 +119,27 @@ pub(crate) struct Scaled {
 /// the scaled template reaches beyond it (an artist's long T-shirt on a
 /// cropped one), the frame is widened to hold it and the scaling runs again
 /// in that frame.
-pub(crate) fn scale_in_frames(template: &Template, views: &[&View; 2], work_size: u32, events: &mut dyn FnMut(Event)) -> (Vec<WorkFrame>, Scaled) {
+pub(crate) fn scale_in_frames(template: &Template, views: &[&View; 2], work_size: u32, search: Search, events: &mut dyn FnMut(Event)) -> (Vec<WorkFrame>, Scaled) {
     let frames: Vec<WorkFrame> = views.iter().map(|v| WorkFrame::around(&v.mask, work_size, FRAME_MARGIN)).collect();
-    let scaled = scale_template(template, views, &frames, events);
+    let scaled = scale_template(template, views, &frames, search, events);
     let wider: Vec<WorkFrame> =
         frames.iter().zip(&scaled.cameras).map(|(f, (cam, _))| f.holding(&scaled.template.mesh, cam, FRAME_MARGIN)).collect();
     if wider == frames {
         return (frames, scaled);
     }
-    let scaled = scale_template(template, views, &wider, events);
+    let scaled = scale_template(template, views, &wider, search, events);
     (wider, scaled)
+}
+
+/// How far automatic scaling searches the template's stretch and pose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Search {
+    /// The grids, on past the stretch grid's ends, then the compass search.
+    Full,
+    /// The grids alone: the stretch stays within [`ASPECTS`], so that a
+    /// template keeps its proportions (a skirt cannot become a sweatshirt
+    /// by stretching), as the choice of a template needs.
+    Grids,
 }
 
 /// How many candidates automatic scaling tries in one frame on the grids
@@ -158,7 +169,7 @@ struct Candidate {
 /// then a compass search from there over the stretch and the weights kept,
 /// together, its step halved from [`COMPASS_START`] to [`COMPASS_END`]
 /// whenever no move raises the score.
-fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame], events: &mut dyn FnMut(Event)) -> Scaled {
+fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame], search: Search, events: &mut dyn FnMut(Event)) -> Scaled {
     let prepared: Vec<(GrayImage, Vec<(u32, Vec2)>)> = views
         .iter()
         .zip(frames)
@@ -192,7 +203,8 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame],
         try_candidate(a, Vec::new(), &mut best);
     });
     // Beyond the grid while the best stretch is the last one on that side.
-    for (mut edge, factor) in [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)] {
+    let beyond: &[(f32, f32)] = if search == Search::Full { &BEYOND_GRID } else { &[] };
+    for &(mut edge, factor) in beyond {
         while best.as_ref().is_some_and(|b| b.aspect == edge) && (0.5..=2.0).contains(&(edge * factor)) {
             edge *= factor;
             try_candidate(edge, Vec::new(), &mut best);
@@ -209,7 +221,7 @@ fn scale_template(template: &Template, views: &[&View; 2], frames: &[WorkFrame],
     // Then a compass search from there over the stretch and the weights the
     // grid kept, all at once: a stretch chosen at rest can stand in for a pose.
     let names: Vec<String> = best.as_ref().expect("a best candidate").pose.iter().map(|(n, _)| n.clone()).collect();
-    let mut step = COMPASS_START;
+    let mut step = if search == Search::Full { COMPASS_START } else { 0.0 };
     while step >= COMPASS_END {
         let b = best.as_ref().expect("a best candidate");
         let (aspect, weights): (f32, Vec<f32>) = (b.aspect, names.iter().map(|n| weight_of(&b.pose, n)).collect());
@@ -281,6 +293,8 @@ fn posed(template: &Template, pose: &[(String, f32)]) -> Template {
 
 /// Height-to-width stretches of the template tried by automatic scaling.
 const ASPECTS: [f32; 7] = [0.8, 0.88, 0.94, 1.0, 1.06, 1.14, 1.25];
+/// The ends of [`ASPECTS`] and the factor of each further stretch tried past them.
+const BEYOND_GRID: [(f32, f32); 2] = [(ASPECTS[0], 1.0 / 1.12), (ASPECTS[ASPECTS.len() - 1], 1.12)];
 
 /// The template with every height multiplied by `aspect` (graph included).
 fn stretch(mut t: Template, aspect: f32) -> Template {

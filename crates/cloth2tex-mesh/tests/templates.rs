@@ -272,3 +272,16 @@ fn out_of_range_parameters_are_refused() {
     let err = library::spec("cape").unwrap_err();
     assert!(err.to_string().contains("unknown category `cape`"), "{err}");
 }
+
+#[test]
+fn alike_templates_are_those_of_one_kind_of_garment() {
+    assert!(library::alike("polo", "tshirt") && library::alike("hoodie", "jacket") && library::alike("skirt", "dress"));
+    assert!(library::alike("trenchcoat", "windbreaker"), "aliases are their category");
+    assert!(!library::alike("skirt", "shorts") && !library::alike("tshirt", "sweatshirt") && !library::alike("skirt", "skirt_long"));
+    for a in library::names() {
+        assert!(library::alike(a, a));
+        for b in library::names() {
+            assert_eq!(library::alike(a, b), library::alike(b, a), "{a} {b}");
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! A finished garment: the fit, its completed texture and every output writer.
 
+use std::borrow::Cow;
 use std::path::Path;
 use std::time::Instant;
 
@@ -8,6 +9,7 @@ use cloth2tex_inpaint::{inpaint, Coarse, Method};
 use cloth2tex_mesh::{io, Panel, Template};
 use image::{GrayImage, RgbImage, RgbaImage};
 
+use crate::category::{choose_category, CategoryChoice};
 use crate::html::Page;
 use crate::staging::save_png;
 use crate::{Error, Options, Photo};
@@ -42,6 +44,8 @@ pub struct Garment {
     pub inpainting: Option<Inpainting>,
     /// What `report.html` shows beyond the garment (command line, 3D viewer).
     pub page: Page,
+    /// How the template was chosen, where `--category auto` chose it.
+    pub category: Option<CategoryChoice>,
 }
 
 impl Garment {
@@ -54,6 +58,18 @@ impl Garment {
     /// As [`Garment::fit`], telling `events` of each stage, step and warning
     /// (for progress bars and logs).
     pub fn fit_with_events(template: &Template, front: &Photo, back: &Photo, options: &Options, events: &mut dyn FnMut(Event)) -> Result<Self, Error> {
+        Self::fit_chosen(Some(template), front, back, options, events)
+    }
+
+    /// As [`Garment::fit_with_events`] with the built-in template that
+    /// explains the photos best ([`choose_category`]): its choice and every
+    /// template's score go into the report; a close call asks for review.
+    pub fn fit_auto(front: &Photo, back: &Photo, options: &Options, events: &mut dyn FnMut(Event)) -> Result<Self, Error> {
+        Self::fit_chosen(None, front, back, options, events)
+    }
+
+    /// Fits `template`, or the one [`choose_category`] picks where none is given.
+    fn fit_chosen(template: Option<&Template>, front: &Photo, back: &Photo, options: &Options, events: &mut dyn FnMut(Event)) -> Result<Self, Error> {
         options.fit.check()?;
         let method = options.inpaint.method()?;
         // Warnings of reading the inputs are told and go into the report.
@@ -63,12 +79,31 @@ impl Garment {
             read_warnings.push(m);
         };
         let (front, back) = (front.view(&mut warn)?, back.view(&mut warn)?);
+        let (template, category) = match template {
+            Some(t) => (Cow::Borrowed(t), None),
+            None => {
+                events(Event::Stage("category", 1));
+                let start = Instant::now();
+                let choice = choose_category(&front, &back, &options.fit);
+                (Cow::Owned(crate::builtin_template(&choice.chosen)?), Some((choice, start.elapsed().as_secs_f64())))
+            }
+        };
         let fitter = Fitter::new(options.fit.clone());
         // The automatic masks the template explains best, also in the outputs.
-        let [front, back] = fitter.inputs(template, &front, &back).map(|v| v.into_owned());
-        let mut fit = fitter.fit(template, &front, &back, events)?;
+        let [front, back] = fitter.inputs(&template, &front, &back).map(|v| v.into_owned());
+        let mut fit = fitter.fit(&template, &front, &back, events)?;
         fit.report.warnings.splice(0..0, read_warnings);
-        Ok(Self::complete(&template.name, fit, [front, back], Some(&method)))
+        let category = category.map(|(choice, seconds)| {
+            fit.report.stages.insert(0, cloth2tex_fit::StageReport { name: "category", seconds, loss: None });
+            if let Some(reason) = &choice.close_call {
+                fit.report.review.review = true;
+                fit.report.review.reasons.push(reason.clone());
+            }
+            choice
+        });
+        let mut garment = Self::complete(&template.name, fit, [front, back], Some(&method));
+        garment.category = category;
+        Ok(garment)
     }
 
     /// The garment `name` of a finished Phase I `fit` of `views`, its
@@ -81,7 +116,7 @@ impl Garment {
             fit.texture = inpaint(Coarse { texture: &coarse, observed: &fit.observed, panels: &panels(&coarse), normals: &normals }, m);
             Inpainting { method: m.name(), delit: m.delights(), seconds: start.elapsed().as_secs_f64() }
         });
-        Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default() }
+        Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default(), category: None }
     }
 
     /// The fit's figures.
@@ -101,6 +136,9 @@ impl Garment {
         report["template"] = serde_json::json!(self.name);
         if let Some(p) = &self.inpainting {
             report["inpainting"] = serde_json::json!({"method": p.method, "delit": p.delit, "seconds": p.seconds});
+        }
+        if let Some(c) = &self.category {
+            report["category"] = serde_json::to_value(c).expect("the choice serialises");
         }
         report
     }
@@ -123,6 +161,7 @@ impl Garment {
         save(&|p| crate::provenance::map(&fit.observed, &panels(&self.coarse)).save(p), "provenance.png")?;
         self.write_obj(dir, "garment")?;
         self.write_glb(&dir.join("garment.glb"), &png)?;
+        io::usdz::write_scene(&dir.join("garment.usdz"), "garment", &[self.part(&png)]).map_err(|e| Error::Output(e.to_string()))?;
         for (i, view) in self.views.iter().enumerate() {
             let side = Panel::BOTH[i].name();
             save(&|p| view.mask.save(p), &format!("{side}_mask.png"))?;
@@ -161,7 +200,12 @@ impl Garment {
     }
 
     fn write_glb(&self, path: &Path, png: &[u8]) -> Result<(), Error> {
-        io::glb::write(path, &self.fit.mesh, &[], Some(png)).map_err(|e| Error::Output(e.to_string()))
+        io::glb::write_scene(path, &[self.part(png)]).map_err(|e| Error::Output(e.to_string()))
+    }
+
+    /// The textured mesh as one part of a GLB or USDZ scene.
+    fn part<'a>(&'a self, png: &'a [u8]) -> io::Part<'a> {
+        io::Part { name: "garment", mesh: &self.fit.mesh, blendshapes: &[], texture_png: Some(png), colour: None }
     }
 }
 

@@ -21,6 +21,7 @@
 //! `cloth2tex-raster` (the differentiable renderer), `cloth2tex-fit`
 //! (Phase I) and `cloth2tex-inpaint` (Phase II).
 
+mod category;
 mod error;
 mod folder;
 mod gallery;
@@ -42,6 +43,8 @@ pub use cloth2tex_body::{
 pub use cloth2tex_fit::{Event, Fit, FitConfig, MaskSource, Optimizer, Report, TextureMethod, TextureSize, View};
 pub use cloth2tex_mesh::{BuildOptions, Template};
 pub use cloth2tex_tryon::{DrapeOptions, GarmentSize, Sizing};
+pub use category::{choose_category, CategoryChoice, CLOSE_CALL};
+pub use cloth2tex_fit::TemplateScore;
 pub use error::Error;
 pub use gallery::Gallery;
 pub use garment::{panels, Garment, Inpainting};

@@ -42,11 +42,11 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
         100.0 * filled,
         swatch(OUTSIDE)
     );
-    p += &in_3d(&garment.page, glb, "the textured garment");
+    p += &in_3d(&garment.page, (glb, "garment.usdz"), "the textured garment");
     if garment.page.viewer_js.is_none() {
         p += "<p>For an interactive view, give the path or URL of <code>@google/model-viewer</code>'s module (<code>--viewer-js</code>, e.g. <code>node_modules/@google/model-viewer/dist/model-viewer.min.js</code>).</p>\n";
     }
-    p += "<p><a href=\"garment.glb\">garment.glb</a> opens in any glTF viewer.</p>\n";
+    p += "<p><a href=\"garment.glb\">garment.glb</a> opens in any glTF viewer, <a href=\"garment.usdz\">garment.usdz</a> in AR Quick Look and USD tools.</p>\n";
     let pair = |v: [f32; 2]| format!("{:.3} / {:.3}", v[0], v[1]);
     let px = |v: Option<f32>| v.map_or("-".to_string(), |e| format!("{e:.1} px"));
     let mut rows = vec![
@@ -90,8 +90,8 @@ pub fn tryon_page(tryon: &TryOn, glb: &[u8]) -> String {
     p += "<h2>Draped</h2>\n";
     p += &figure("front_render.png", "front", Some(320));
     p += &figure("back_render.png", "back", Some(320));
-    p += &in_3d(&tryon.page, glb, "the garment on the body");
-    p += "<p><a href=\"tryon.glb\">tryon.glb</a> (body and garment) and <a href=\"garment_draped.glb\">garment_draped.glb</a> open in any glTF viewer.</p>\n";
+    p += &in_3d(&tryon.page, (glb, "tryon.usdz"), "the garment on the body");
+    p += "<p><a href=\"tryon.glb\">tryon.glb</a> (body and garment) and <a href=\"garment_draped.glb\">garment_draped.glb</a> open in any glTF viewer; <a href=\"tryon.usdz\">tryon.usdz</a> and <a href=\"garment_draped.usdz\">garment_draped.usdz</a> in AR Quick Look and USD tools.</p>\n";
     let m = &body.measurements;
     let c = &d.checks;
     let mut rows = vec![
@@ -110,14 +110,16 @@ pub fn tryon_page(tryon: &TryOn, glb: &[u8]) -> String {
     p + &ending(&tryon.page)
 }
 
-/// The "In 3D" section: the interactive view of `glb` (the page's GLB's
-/// bytes) where the page has a viewer script, and the turntable.
-fn in_3d(page: &Page, glb: &[u8], alt: &str) -> String {
+/// The "In 3D" section: the interactive view of `model.0` (the page's
+/// GLB's bytes; `model.1`, its USDZ's file, for AR on iPhones and iPads)
+/// where the page has a viewer script, and the turntable.
+fn in_3d(page: &Page, model: (&[u8], &str), alt: &str) -> String {
     let mut p = "<h2>In 3D</h2>\n".to_string();
     if page.viewer_js.is_some() {
         p += &format!(
-            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" camera-controls auto-rotate alt=\"{}\"></model-viewer>\n",
-            crate::html::base64(glb),
+            "<model-viewer loading=\"eager\" src=\"data:model/gltf-binary;base64,{}\" ios-src=\"{}\" ar camera-controls auto-rotate alt=\"{}\"></model-viewer>\n",
+            crate::html::base64(model.0),
+            escape(model.1),
             escape(alt)
         );
     }

@@ -146,7 +146,8 @@ impl TryOn {
         staged(dir.as_ref(), |stage| self.write_into(stage))
     }
 
-    /// Writes `tryon.glb` (body and garment), `garment_draped.glb`,
+    /// Writes `tryon.glb` and `tryon.usdz` (body and garment),
+    /// `garment_draped.glb` and `.usdz`,
     /// `garment_draped.obj` (+ `.mtl`, `texture.png`), `front_render.png`,
     /// `back_render.png`, `turntable.gif`, `tryon.html` and `report.json`
     /// (last) into the existing folder `dir`.
@@ -161,12 +162,15 @@ impl TryOn {
         let png = save_png(&self.texture, &dir.join("texture.png"))?;
         let out = |e: cloth2tex_mesh::Error| Error::Output(e.to_string());
         io::obj::write(&self.mesh, dir, "garment_draped", Some("texture.png")).map_err(out)?;
-        let garment = io::glb::Part { name: "garment", mesh: &self.mesh, blendshapes: &[], texture_png: Some(&png), colour: None };
+        let garment = io::Part { name: "garment", mesh: &self.mesh, blendshapes: &[], texture_png: Some(&png), colour: None };
         io::glb::write_scene(&dir.join("garment_draped.glb"), std::slice::from_ref(&garment)).map_err(out)?;
+        io::usdz::write_scene(&dir.join("garment_draped.usdz"), "garment", std::slice::from_ref(&garment)).map_err(out)?;
         let skin = SKIN.map(|c| srgb_to_linear(c as f32 / 255.0));
         let body_mesh = mesh_of(&self.body.body);
-        let body = io::glb::Part { name: "body", mesh: &body_mesh, blendshapes: &[], texture_png: None, colour: Some([skin[0], skin[1], skin[2], 1.0]) };
-        io::glb::write_scene(&dir.join("tryon.glb"), &[body, garment]).map_err(out)?;
+        let body = io::Part { name: "body", mesh: &body_mesh, blendshapes: &[], texture_png: None, colour: Some([skin[0], skin[1], skin[2], 1.0]) };
+        let scene_parts = [body, garment];
+        io::glb::write_scene(&dir.join("tryon.glb"), &scene_parts).map_err(out)?;
+        io::usdz::write_scene(&dir.join("tryon.usdz"), "tryon", &scene_parts).map_err(out)?;
         let (lo, hi) = scene.bounds();
         let opts = RenderOptions { material: Material::Texture(atlas), shading: Shading::Headlight, supersample: 2 };
         for view in Panel::BOTH {

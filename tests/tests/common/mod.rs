@@ -125,6 +125,62 @@ pub fn assert_valid_gltf(path: &Path) {
     assert_eq!((report["errors"].as_u64(), report["warnings"].as_u64()), (Some(0), Some(0)), "{}: {}", path.display(), report["messages"]);
 }
 
+/// Checks the USDZ package at `usdz` with Pixar's USD (`usd-core`, through
+/// `tests/usd/check_usdz.py` run by [`python`]): no error or warning from
+/// any registered validator, stored files, metres and Y up; and its last
+/// mesh against the GLB at `glb` (a scene of the same meshes, in order):
+/// the same triangles, the same UV at every corner, the same texture bytes.
+/// Says SKIPPED where `usd-core` is missing.
+pub fn assert_valid_usdz(usdz: &Path, glb: &Path) {
+    let (doc, buffers, _) = gltf::import(glb).unwrap_or_else(|e| panic!("{}: {e}", glb.display()));
+    let png = usdz.with_extension("glb-texture.png");
+    let image = doc.images().next().map(|i| match i.source() {
+        gltf::image::Source::View { view, .. } => buffers[view.buffer().index()][view.offset()..view.offset() + view.length()].to_vec(),
+        gltf::image::Source::Uri { .. } => panic!("{}: the texture is not embedded", glb.display()),
+    });
+    std::fs::write(&png, image.unwrap_or_default()).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("usd/check_usdz.py");
+    let out = match Command::new(python()).arg(&script).arg(usdz).arg(&png).output() {
+        Ok(out) if out.status.code() != Some(2) => out,
+        Ok(out) => return eprintln!("SKIPPED USD validation of {}: {}", usdz.display(), String::from_utf8_lossy(&out.stderr).trim()),
+        Err(e) => return eprintln!("SKIPPED USD validation of {}: no Python ({e})", usdz.display()),
+    };
+    assert!(out.status.success(), "checking {}: {}", usdz.display(), String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the checker's JSON");
+    assert!(r["validators"].as_u64().unwrap() > 20, "usd-core registers its validators: {}", r["validators"]);
+    assert_eq!(r["problems"].as_array().unwrap().len(), 0, "{}: {}", usdz.display(), r["problems"]);
+    assert_eq!((r["stored"].as_bool(), r["meters_per_unit"].as_f64(), r["up_axis"].as_str()), (Some(true), Some(1.0), Some("Y")));
+    let meshes = r["meshes"].as_array().unwrap();
+    assert_eq!(meshes.len(), doc.meshes().count(), "{}: one mesh per GLB mesh", usdz.display());
+    // The textured garment, last in both.
+    let (usd, gltf_mesh) = (meshes.last().unwrap(), doc.meshes().last().unwrap());
+    let prim = gltf_mesh.primitives().next().unwrap();
+    let reader = prim.reader(|b| Some(&buffers[b.index()]));
+    let indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+    let uvs: Vec<[f32; 2]> = reader.read_tex_coords(0).unwrap().into_f32().collect();
+    assert_eq!(usd["faces"].as_u64().unwrap() as usize * 3, indices.len(), "the same triangles");
+    let corners = usd["uvs"].as_array().unwrap();
+    assert_eq!(corners.len(), indices.len(), "a UV per corner");
+    for (c, &i) in corners.iter().zip(&indices) {
+        let (u, v) = (c[0].as_f64().unwrap() as f32, c[1].as_f64().unwrap() as f32);
+        // glTF's v runs down, USD's up.
+        assert!((u - uvs[i as usize][0]).abs() < 1e-6 && (1.0 - v - uvs[i as usize][1]).abs() < 1e-6, "UV {c} vs {:?}", uvs[i as usize]);
+    }
+    let positions: std::collections::BTreeSet<[u32; 3]> = reader.read_positions().unwrap().map(|p| p.map(f32::to_bits)).collect();
+    assert_eq!(usd["points"].as_u64().unwrap() as usize, positions.len(), "the GLB's vertices, welded where UV seams split them");
+    assert_eq!(usd["texture_matches"], true, "{}: the texture is the GLB's", usdz.display());
+}
+
+/// The Python that has `usd-core` and `ezdxf`: `$CLOTH2TEX_PYTHON`, else
+/// that of `~/.cache/cloth2tex-py`, the virtual environment `.ci/run`
+/// makes, else `python3`.
+pub fn python() -> PathBuf {
+    std::env::var_os("CLOTH2TEX_PYTHON").map(PathBuf::from).unwrap_or_else(|| {
+        let venv = std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/cloth2tex-py/bin/python"));
+        venv.filter(|p| p.is_file()).unwrap_or_else(|| "python3".into())
+    })
+}
+
 /// The folder of Node packages the tests use (`gltf-validator`,
 /// `playwright-core`, `@google/model-viewer`): `$CLOTH2TEX_NODE_MODULES`,
 /// else `~/.cache/cloth2tex-node/node_modules`, where `.ci/run` installs them.

@@ -1,5 +1,6 @@
 //! `cloth2tex bench ...`: benchmarks that print measured figures.
 
+mod category;
 mod drape;
 pub mod fit;
 mod inpaint;
@@ -45,6 +46,17 @@ pub enum BenchCommand {
         /// Score the masks only: no review (its automatic scaling takes about 3 s per pair).
         #[arg(long)]
         masks_only: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Choose each catalog pair's template from the bare photos, as
+    /// `fit --category auto` does, on the catalog and on marketplace-style
+    /// composites of it: how often the kind is right, the confusion table.
+    Category {
+        /// The catalog and its composites.
+        #[command(flatten)]
+        set: CompositeArgs,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -291,6 +303,39 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
                          {} of {} right pairs (both >= 0.9) flagged; {:.2} s per pair (target 1 s)",
                         s.pairs, s.mean_mask_iou, s.min_mask_iou, s.wrong, s.wrong_flagged, s.right_flagged, s.right, s.mean_seconds
                     );
+                }
+            }
+            Ok(())
+        }
+        BenchCommand::Category { set, json } => {
+            let rows = category::run(&set.catalog, set.per_pair, set.seed, |r| {
+                if !json {
+                    let flag = match (r.right, r.review) {
+                        (true, false) => "ok",
+                        (true, true) => "ok, flagged",
+                        (false, true) => "WRONG, flagged",
+                        (false, false) => "WRONG",
+                    };
+                    println!("{:<28} {:<26} {:<11} -> {:<11} {:.3} vs {:.3}  {:.2} s  {flag}", r.pair, r.kind, r.truth, r.chosen, r.scores[0], r.scores[1], r.seconds);
+                }
+            })?;
+            let sets = [("catalog", category::summary(rows.iter().filter(|r| r.kind == "catalog"))), ("composite", category::summary(rows.iter().filter(|r| r.kind != "catalog")))];
+            if json {
+                println!("{}", serde_json::json!({"rows": rows, "catalog": sets[0].1, "composite": sets[1].1}));
+            } else {
+                for (name, s) in &sets {
+                    println!(
+                        "{name}: {} of {} pairs of the right kind ({:.1}%, target 95%); {} wrong without review (target 0); {} right but flagged; {:.2} s per choice",
+                        s.right,
+                        s.pairs,
+                        100.0 * s.right as f64 / s.pairs.max(1) as f64,
+                        s.wrong_unflagged,
+                        s.right_flagged,
+                        s.mean_seconds
+                    );
+                    for (truth, chosen) in &s.confusion {
+                        println!("  {truth:<11} -> {}", chosen.iter().map(|(c, n)| format!("{c} {n}")).collect::<Vec<_>>().join(", "));
+                    }
                 }
             }
             Ok(())

@@ -106,30 +106,56 @@ pub fn run(root: &Path, per_pair: usize, seed: u64, keep: Option<&Path>, review:
     let fitter = Fitter::new(FitConfig::default());
     let how = How { fitter: &fitter, review, keep };
     let mut rows = Vec::new();
-    for (index, (category, dir)) in catalog_pairs(root)?.into_iter().enumerate() {
-        let spec = library::spec(&category)?;
-        let template = Template::builtin(&spec.name, &BuildOptions::default())?;
-        let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
-        let originals = [truth(&dir, "front")?, truth(&dir, "back")?];
-        let row = score(&pair, "catalog".into(), None, originals.clone(), &template, &how)?;
+    let mut template: Option<Template> = None;
+    for_each_pair(root, per_pair, seed, |set| {
+        let name = library::spec(set.category)?.name;
+        if template.as_ref().is_none_or(|t| t.name != name) {
+            template = Some(Template::builtin(&name, &BuildOptions::default())?);
+        }
+        let row = score(set.pair, set.kind, set.seed, set.sides, template.as_ref().expect("built above"), &how)?;
         each(&row);
         rows.push(row);
+        Ok(())
+    })?;
+    Ok(rows)
+}
+
+/// One photo pair of either set: a catalog pair as it is, or composited.
+pub(crate) struct PairSet<'a> {
+    /// The catalog's category folder.
+    pub(crate) category: &'a str,
+    /// `<category>/<id>`.
+    pub(crate) pair: &'a str,
+    /// `catalog`, or the composite's background kind and number.
+    pub(crate) kind: String,
+    /// Seed of the composite (none for the catalog's own photos).
+    pub(crate) seed: Option<u64>,
+    /// Front and back photos with their true masks.
+    pub(crate) sides: [Photo; 2],
+}
+
+/// Calls `each` on every pair of the catalog at `root` as it is, then on
+/// `per_pair` composites of it (the background kinds in turn, seeds drawn
+/// from `seed`; one seed for both photos: a listing frames its front and
+/// back alike).
+pub(crate) fn for_each_pair(root: &Path, per_pair: usize, seed: u64, mut each: impl FnMut(PairSet) -> Result<()>) -> Result<()> {
+    for (index, (category, dir)) in catalog_pairs(root)?.into_iter().enumerate() {
+        let pair = format!("{category}/{}", dir.file_name().unwrap().to_string_lossy());
+        let originals = [truth(&dir, "front")?, truth(&dir, "back")?];
+        each(PairSet { category: &category, pair: &pair, kind: "catalog".into(), seed: None, sides: originals.clone() })?;
         for k in 0..per_pair {
             let kind = Kind::ALL[(index + k) % Kind::ALL.len()];
             let s = seed.wrapping_mul(1_000_003).wrapping_add((index * 64 + k) as u64);
             let sides: [Photo; 2] = std::array::from_fn(|i| {
                 let o = &originals[i];
-                // One seed for both photos: a listing frames its front and back alike.
                 let c = composite(&o.image, &o.truth, kind, s, o.image.width().max(o.image.height()));
                 Photo { image: c.image, truth: c.mask, name: o.name.clone() }
             });
             let name = serde_json::to_value(kind)?.as_str().unwrap_or("composite").to_string();
-            let row = score(&pair, format!("{name}-{k}"), Some(s), sides, &template, &how)?;
-            each(&row);
-            rows.push(row);
+            each(PairSet { category: &category, pair: &pair, kind: format!("{name}-{k}"), seed: Some(s), sides })?;
         }
     }
-    Ok(rows)
+    Ok(())
 }
 
 /// Summary figures of one set.

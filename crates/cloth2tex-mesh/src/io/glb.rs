@@ -8,6 +8,7 @@ use glam::Vec3;
 use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 
 use crate::blendshapes::Blendshape;
+use super::Part;
 use crate::mesh::Mesh;
 use crate::Error;
 
@@ -176,23 +177,6 @@ fn add_part(b: &mut Builder, part: &Part) -> json::Index<json::Node> {
         weights: (!blendshapes.is_empty()).then(|| vec![0.0; blendshapes.len()]),
     });
     b.root.push(json::Node { mesh: Some(gmesh), name: Some(part.name.into()), ..Default::default() })
-}
-
-/// One mesh of a scene written by [`write_scene`].
-pub struct Part<'a> {
-    /// The node's and mesh's name.
-    pub name: &'a str,
-    /// The mesh (its UVs are written only with a texture).
-    pub mesh: &'a Mesh,
-    /// Named morph targets.
-    pub blendshapes: &'a [Blendshape],
-    /// PNG bytes of the base colour texture of an unlit material
-    /// (`KHR_materials_unlit`: the texture is baked from photos, which
-    /// already hold the light).
-    pub texture_png: Option<&'a [u8]>,
-    /// Without a texture: the linear RGBA colour of a lit, rough material
-    /// (none: no material).
-    pub colour: Option<[f32; 4]>,
 }
 
 /// Writes `mesh` as a .glb; `texture_png` (PNG bytes) becomes the base

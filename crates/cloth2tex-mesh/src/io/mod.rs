@@ -1,10 +1,32 @@
-//! Mesh files: Wavefront OBJ (+ MTL) and binary glTF.
+//! Mesh files: Wavefront OBJ (+ MTL), binary glTF and USDZ.
 
 pub mod glb;
 pub mod obj;
+mod stored_zip;
+pub mod usdz;
 
 use std::io::{Error, ErrorKind};
 use std::path::Path;
+
+use crate::blendshapes::Blendshape;
+use crate::mesh::Mesh;
+
+/// One mesh of a scene written by [`glb::write_scene`] or [`usdz::write_scene`].
+pub struct Part<'a> {
+    /// The node's and mesh's name.
+    pub name: &'a str,
+    /// The mesh (its UVs are written only with a texture).
+    pub mesh: &'a Mesh,
+    /// Named morph targets.
+    pub blendshapes: &'a [Blendshape],
+    /// PNG bytes of the texture of an unlit material (glTF:
+    /// `KHR_materials_unlit`; USDZ: the texture as emitted light): the
+    /// texture is baked from photos, which already hold the light.
+    pub texture_png: Option<&'a [u8]>,
+    /// Without a texture: the linear RGBA colour of a lit, rough material
+    /// (none: no material).
+    pub colour: Option<[f32; 4]>,
+}
 
 /// Checks that `path` is a file before it is read as `what` ("an OBJ
 /// file", "an image file"): a folder is named as a folder, a missing path
