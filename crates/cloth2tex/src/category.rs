@@ -13,8 +13,10 @@ use serde::Serialize;
 const CHOICE_VERTICES: usize = 1500;
 
 /// A template unlike the best one whose score comes closer than this makes
-/// the choice a close call, for review (see [`library::alike`]).
-pub const CLOSE_CALL: f32 = 0.02;
+/// the choice a close call, for review (see [`library::alike`]). Set on
+/// the catalog's composites of seed 7: 0.02 flagged 2 of the 20 wrong
+/// kinds, 0.08 flags 14, and 15 of the 112 right ones.
+pub const CLOSE_CALL: f32 = 0.08;
 
 /// What `--category auto` chose, and why.
 #[derive(Clone, Debug, Serialize)]
