@@ -37,7 +37,7 @@ pub struct TemplateScore {
 impl Fitter {
     /// Scores every one of `templates` on the `front` and `back` views (as
     /// given: their masks are not chosen per template), best first.
-    pub fn score_templates(&self, templates: &[Template], front: &View, back: &View) -> Vec<TemplateScore> {
+    pub fn score_templates(&self, templates: &[&Template], front: &View, back: &View) -> Vec<TemplateScore> {
         let views = [front, back];
         let mut scores: Vec<TemplateScore> = templates
             .par_iter()

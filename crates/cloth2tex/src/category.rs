@@ -46,13 +46,12 @@ pub fn choose_category(front: &View, back: &View, config: &FitConfig) -> Categor
     let legs = found.iter().any(|c| c.legs);
     let sleeves = found.iter().any(|c| c.sleeves_apart) && !legs;
     // Legs on either view: trousers or shorts; sleeves hanging apart: a top.
-    let allowed: Vec<Template> = templates
+    let allowed: Vec<&Template> = templates
         .iter()
         .filter(|t| {
             let kind = library::spec(&t.name).expect("a built-in template").kind;
             (kind == Kind::Pants) == legs && !(sleeves && kind != Kind::Top)
         })
-        .cloned()
         .collect();
     let scores = Fitter::new(config.clone()).score_templates(&allowed, &front, &back);
     let best = &scores[0];
