@@ -16,7 +16,7 @@ fn example_fit_writes_every_output() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for f in [
         "garment.obj", "garment.mtl", "texture.png", "garment.glb", "observed_mask.png", "front_render.png", "back_render.png",
-        "overlay.png", "report.json", "texture_coarse.png", "garment.usdz",
+        "overlay.png", "report.json", "texture_coarse.png", "garment.usdz", "pattern.dxf", "pattern.svg", "pattern/front.png", "pattern/back.png",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
@@ -38,6 +38,7 @@ fn example_fit_writes_every_output() {
     assert!(doc.materials().all(|m| m.unlit()) && doc.extensions_used().any(|e| e == "KHR_materials_unlit"));
     assert_valid_gltf(&dir.join("garment.glb"));
     common::assert_valid_usdz(&dir.join("garment.usdz"), &dir.join("garment.glb"));
+    common::assert_valid_pattern(&dir, "tshirt");
     // Running again into the same folder replaces the earlier outputs.
     let again = run(&["fit", "--example", "tshirt", "--out", dir.to_str().unwrap(), "--steps", "2", "--quiet", "--inpaint", "none"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
@@ -46,22 +47,41 @@ fn example_fit_writes_every_output() {
     assert_eq!(tex.to_rgba8(), coarse.to_rgba8(), "`--inpaint none` keeps Phase I's texture");
 }
 
+/// Fits catalog pair `category/id` with its masks (and `extra` arguments)
+/// into a fresh folder named `name`; none without `../shared`.
+fn fit_catalog_pair(category: &str, id: &str, name: &str, extra: &[&str]) -> Option<std::path::PathBuf> {
+    let pair = shared()?.join("catalog").join(category).join(id);
+    let p = |f: &str| pair.join(f).to_string_lossy().into_owned();
+    let dir = tmp(name).join("out");
+    let (front, back, front_mask, back_mask) = (p("front.jpg"), p("back.jpg"), p("front_mask.png"), p("back_mask.png"));
+    let mut args = vec!["fit", "--front", &front, "--back", &back, "--front-mask", &front_mask, "--back-mask", &back_mask];
+    args.extend(["--category", category, "--out", dir.to_str().unwrap(), "--steps", "60", "--quiet"]);
+    args.extend(extra);
+    let out = run(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    Some(dir)
+}
+
 #[test]
 fn catalog_pair_fits_with_its_masks_and_landmarks() {
     let Some(shared) = shared() else { return };
-    let pair = shared.join("catalog/skirt/skirt-00");
-    let p = |f: &str| pair.join(f).to_string_lossy().into_owned();
-    let dir = tmp("catalog").join("out");
-    let out = run(&[
-        "fit", "--front", &p("front.jpg"), "--back", &p("back.jpg"), "--front-mask", &p("front_mask.png"), "--back-mask",
-        &p("back_mask.png"), "--front-landmarks", &p("front_landmarks.json"), "--back-landmarks", &p("back_landmarks.json"),
-        "--category", "skirt", "--out", dir.to_str().unwrap(), "--steps", "60", "--quiet",
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let landmarks = |view: &str| shared.join(format!("catalog/skirt/skirt-00/{view}_landmarks.json")).to_string_lossy().into_owned();
+    let (front, back) = (landmarks("front"), landmarks("back"));
+    let Some(dir) = fit_catalog_pair("skirt", "skirt-00", "catalog", &["--front-landmarks", &front, "--back-landmarks", &back]) else { return };
     let r = report(&dir);
     // Measured 0.95 with 60 steps (0.96 with the default 150).
     assert!(r["iou"][0].as_f64().unwrap() > 0.92 && r["iou"][1].as_f64().unwrap() > 0.92, "{}", r["iou"]);
     assert!(r["landmark_error_px"][0].as_f64().unwrap() < 8.0);
+    common::assert_valid_pattern(&dir, "skirt");
+}
+
+#[test]
+fn a_hoodie_with_hanging_sleeves_gets_a_pattern_that_sews() {
+    // The fit's own stretch would close the slit under the sleeves: each
+    // piece is its template's stretched as a whole.
+    let Some(dir) = fit_catalog_pair("hoodie", "zipup-00", "hoodie-pattern", &["--inpaint", "none"]) else { return };
+    assert_eq!(report(&dir)["pattern"]["local_stretch"], false);
+    common::assert_valid_pattern(&dir, "hoodie");
 }
 
 #[test]

@@ -126,6 +126,9 @@ impl Fitter {
         warn_of_sizes(views, &mut log);
         warn_of_levelling(views, &mut log);
 
+        // A template cut from a pattern keeps its flat pattern for the fitted one.
+        let template_positions = (!template.shape.is_empty()).then(|| template.mesh.positions.clone());
+
         // 1. Automatic scaling.
         let scaling = automatic_scaling(template, views, cfg.work_size, &mut log);
         let template = &scaling.template;
@@ -174,7 +177,7 @@ impl Fitter {
             tilt_degrees: views.map(|v| v.levelling.map_or(0.0, |l| -l.degrees)),
             review: scaling.review,
         };
-        Ok(Fit { mesh, texture, observed, cameras, renders, landmarks, report })
+        Ok(Fit { mesh, panels: template.face_panels.clone(), template_positions, texture, observed, cameras, renders, landmarks, report })
     }
 }
 

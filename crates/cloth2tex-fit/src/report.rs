@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use cloth2tex_mesh::Mesh;
+use cloth2tex_mesh::{Mesh, Panel};
 use cloth2tex_raster::OrthoCamera;
 use glam::Vec2;
 use image::{GrayImage, RgbaImage};
@@ -79,6 +79,12 @@ pub struct Report {
 pub struct Fit {
     /// The fitted garment (template topology and UVs).
     pub mesh: Mesh,
+    /// The panel of each of its faces (the template's).
+    pub panels: Vec<Panel>,
+    /// The template's vertex positions before the fit, where it is built
+    /// from a sewing pattern (their x and y); none for a template read from
+    /// a file. [`cloth2tex_mesh::Pattern::from_fit`] needs them.
+    pub template_positions: Option<Vec<glam::Vec3>>,
     /// Recovered UV texture (RGBA; transparent outside the panels).
     pub texture: RgbaImage,
     /// Texels observed in either photo (255), at a facing of at least

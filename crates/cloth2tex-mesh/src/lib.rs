@@ -1,8 +1,11 @@
 //! Garment templates for cloth2tex: parametric sewing patterns turned into
 //! fixed-topology meshes with two-panel UVs, named landmarks, a deformation
-//! graph and blendshapes; plus OBJ and glTF input/output.
+//! graph and blendshapes; the sewing pattern of a fitted garment; plus
+//! OBJ, glTF, USDZ, DXF-AAMA and SVG input/output.
 
 pub mod blendshapes;
+pub mod cutout;
+pub mod flatten;
 pub mod graph;
 pub mod inflate;
 pub mod io;
@@ -11,6 +14,7 @@ pub mod landmarks;
 pub mod library;
 pub mod mesh;
 pub mod outline;
+pub mod pattern;
 pub mod quality;
 pub mod topology;
 pub mod spec;
@@ -22,6 +26,7 @@ pub use blendshapes::Blendshape;
 pub use graph::DeformationGraph;
 pub use landmarks::Landmarks;
 pub use mesh::{Mesh, Panel};
+pub use pattern::Pattern;
 pub use spec::{Shape, TemplateSpec};
 pub use template::{BuildOptions, Template};
 

@@ -38,7 +38,8 @@ fn sample_loop(lp: &Loop, h: f32) -> Vec<(Vec2, BoundaryKey, bool)> {
     out
 }
 
-fn point_in_loop(poly: &[Vec2], q: Vec2) -> bool {
+/// Whether `q` lies inside the closed polygon `poly` (even-odd rule).
+pub(crate) fn point_in_loop(poly: &[Vec2], q: Vec2) -> bool {
     let mut inside = false;
     let mut j = poly.len() - 1;
     for i in 0..poly.len() {

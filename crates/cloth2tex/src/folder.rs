@@ -15,6 +15,7 @@ impl Garment {
 
     /// Writes every output into the existing folder `dir`, file by file:
     /// `garment.glb`, `garment.obj` (+ `.mtl`), `texture.png`,
+    /// `garment.usdz`, `pattern.dxf`, `pattern.svg` (+ `pattern/*.png`),
     /// `texture_coarse.png`, `observed_mask.png`, `provenance.png`,
     /// `front_photo.jpg`, `back_photo.jpg`, `front_render.png`,
     /// `back_render.png`, `overlay.png` (+ `overlay_thumb.jpg`),

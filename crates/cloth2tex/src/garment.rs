@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use cloth2tex_fit::{write_labelme, Event, Fit, Fitter, Report, View};
 use cloth2tex_inpaint::{inpaint, Coarse, Method};
-use cloth2tex_mesh::{io, Panel, Template};
+use cloth2tex_mesh::{cutout, io, Panel, Pattern, Template};
 use image::{GrayImage, RgbImage, RgbaImage};
 
 use crate::category::{choose_category, CategoryChoice};
@@ -16,6 +16,9 @@ use crate::{Error, Options, Photo};
 
 /// Height of the overlay's thumbnail (pixels).
 const THUMB_HEIGHT: u32 = 160;
+/// The size the pattern is written at: the photos carry no scale, so the
+/// pieces keep the template's base size with the fitted proportions.
+const PATTERN_SIZE: &str = "BASE";
 
 /// What Phase II did to the texture.
 #[derive(Clone, Debug)]
@@ -140,6 +143,9 @@ impl Garment {
         if let Some(c) = &self.category {
             report["category"] = serde_json::to_value(c).expect("the choice serialises");
         }
+        if let Ok(Some(pattern)) = self.pattern() {
+            report["pattern"] = pattern_json(&pattern);
+        }
         report
     }
 
@@ -162,6 +168,7 @@ impl Garment {
         self.write_obj(dir, "garment")?;
         self.write_glb(&dir.join("garment.glb"), &png)?;
         io::usdz::write_scene(&dir.join("garment.usdz"), "garment", &[self.part(&png)]).map_err(|e| Error::Output(e.to_string()))?;
+        self.write_pattern(dir)?;
         for (i, view) in self.views.iter().enumerate() {
             let side = Panel::BOTH[i].name();
             save(&|p| view.mask.save(p), &format!("{side}_mask.png"))?;
@@ -199,6 +206,40 @@ impl Garment {
         io::obj::write(&self.fit.mesh, dir, name, Some("texture.png")).map_err(|e| Error::Output(e.to_string()))
     }
 
+    /// The sewing pattern of the fitted garment, one piece per panel; none
+    /// for a template read from a file, which has no flat pattern.
+    pub fn pattern(&self) -> Result<Option<Pattern>, Error> {
+        let Some(template) = &self.fit.template_positions else { return Ok(None) };
+        Pattern::from_fit(&self.fit.mesh, template, &self.fit.panels).map(Some).map_err(|e| Error::Output(e.to_string()))
+    }
+
+    /// Writes `pattern.dxf` (DXF-AAMA), `pattern.svg` (the prints
+    /// inside) and each piece's print, in the piece's coordinates, as
+    /// `pattern/<piece>.png`; nothing for a template read from a file.
+    pub fn save_pattern(&self, dir: impl AsRef<Path>) -> Result<(), Error> {
+        self.write_pattern(dir.as_ref())
+    }
+
+    fn write_pattern(&self, dir: &Path) -> Result<(), Error> {
+        let Some(pattern) = self.pattern()? else { return Ok(()) };
+        let folder = dir.join("pattern");
+        std::fs::create_dir_all(&folder).map_err(|e| Error::write(&folder, e))?;
+        let mut images = Vec::new();
+        for piece in &pattern.pieces {
+            let name = format!("{}.png", piece.name.to_lowercase().replace(' ', "_"));
+            let path = folder.join(&name);
+            let mut png = Vec::new();
+            let image = cutout::cut_out(piece, &self.fit.mesh, &self.fit.texture);
+            image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| Error::write(&path, e))?;
+            std::fs::write(&path, &png).map_err(|e| Error::write(&path, e))?;
+            // The drawing holds its prints, so it shows wherever it is opened.
+            images.push(Some(format!("data:image/png;base64,{}", crate::html::base64(&png))));
+        }
+        let style = io::dxf::Style { name: &self.name, size: PATTERN_SIZE };
+        io::dxf::write(&dir.join("pattern.dxf"), &pattern, &style).map_err(|e| Error::Output(e.to_string()))?;
+        io::svg::write(&dir.join("pattern.svg"), &pattern, &images).map_err(|e| Error::Output(e.to_string()))
+    }
+
     fn write_glb(&self, path: &Path, png: &[u8]) -> Result<(), Error> {
         io::glb::write_scene(path, &[self.part(png)]).map_err(|e| Error::Output(e.to_string()))
     }
@@ -207,6 +248,20 @@ impl Garment {
     fn part<'a>(&'a self, png: &'a [u8]) -> io::Part<'a> {
         io::Part { name: "garment", mesh: &self.fit.mesh, blendshapes: &[], texture_png: Some(png), colour: None }
     }
+}
+
+/// The pieces of a pattern as `report.json` lists them: name, area (m²)
+/// and each seam's length (m).
+fn pattern_json(pattern: &Pattern) -> serde_json::Value {
+    let pieces: Vec<_> = pattern
+        .pieces
+        .iter()
+        .map(|p| {
+            let seams: serde_json::Map<_, _> = p.seams.iter().map(|s| (s.label.clone(), serde_json::json!(s.length()))).collect();
+            serde_json::json!({"name": p.name, "area_m2": p.area(), "width_m": p.size.x, "height_m": p.size.y, "seams_m": seams})
+        })
+        .collect();
+    serde_json::json!({"size": PATTERN_SIZE, "local_stretch": pattern.local_stretch, "pieces": pieces})
 }
 
 /// The UV panels of a recovered texture: its opaque texels.

@@ -42,6 +42,11 @@ pub fn garment_page(garment: &Garment, glb: &[u8]) -> String {
         100.0 * filled,
         swatch(OUTSIDE)
     );
+    if garment.fit.template_positions.is_some() {
+        p += "<h2>Sewing pattern</h2>\n";
+        p += &figure("pattern.svg", "the pieces with their prints: seams of one letter and colour sew together", Some(640));
+        p += "<p><a href=\"pattern.dxf\">pattern.dxf</a> (DXF-AAMA) imports into garment CAD; <code>pattern/</code> holds each piece's print in the piece's coordinates.</p>\n";
+    }
     p += &in_3d(&garment.page, (glb, "garment.usdz"), "the textured garment");
     if garment.page.viewer_js.is_none() {
         p += "<p>For an interactive view, give the path or URL of <code>@google/model-viewer</code>'s module (<code>--viewer-js</code>, e.g. <code>node_modules/@google/model-viewer/dist/model-viewer.min.js</code>).</p>\n";

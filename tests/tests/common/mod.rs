@@ -224,3 +224,52 @@ pub fn coloured_share(img: &image::RgbaImage) -> f64 {
     let coloured = img.pixels().filter(|p| p.0[..3].iter().max().unwrap() - p.0[..3].iter().min().unwrap() > 60).count();
     coloured as f64 / (img.width() * img.height()).max(1) as f64
 }
+
+/// Reads `dir/pattern.dxf` back with `ezdxf` (`tests/dxf/check_dxf.py`
+/// run by [`python`]) and checks it against the fit in `dir` of built-in
+/// template `category`: no audit error, millimetres, a closed cut line per
+/// panel named as the panel, with an area within 1% of the panel's fabric
+/// (each template pattern triangle times its fitted over its template area
+/// in 3D, from `garment.obj`), and every seam equally long (2 mm) on the
+/// two pieces it joins. Says SKIPPED where `ezdxf` is missing.
+pub fn assert_valid_pattern(dir: &Path, category: &str) {
+    let dxf = dir.join("pattern.dxf");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("dxf/check_dxf.py");
+    let out = match Command::new(python()).arg(&script).arg(&dxf).output() {
+        Ok(out) if out.status.code() != Some(2) => out,
+        Ok(out) => return eprintln!("SKIPPED DXF read-back of {}: {}", dxf.display(), String::from_utf8_lossy(&out.stderr).trim()),
+        Err(e) => return eprintln!("SKIPPED DXF read-back of {}: no Python ({e})", dxf.display()),
+    };
+    assert!(out.status.success(), "reading {}: {}", dxf.display(), String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the checker's JSON");
+    assert_eq!(r["audit_errors"].as_array().unwrap().len(), 0, "{}: {}", dxf.display(), r["audit_errors"]);
+    assert_eq!(r["insunits"], 4, "millimetres");
+    assert_eq!(r["style"]["Style Name"], category);
+    let template = cloth2tex_mesh::Template::builtin(category, &Default::default()).unwrap();
+    let fitted = cloth2tex_mesh::io::obj::read(&dir.join("garment.obj")).unwrap();
+    assert_eq!(fitted.faces, template.mesh.faces, "garment.obj keeps the template's faces");
+    let area = |p: [glam::Vec3; 3]| 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
+    let flat = |p: [glam::Vec3; 3]| area(p.map(|q| q.truncate().extend(0.0)));
+    let mut fabric = [0.0f64; 2];
+    for f in 0..template.mesh.face_count() {
+        let (t, q) = (template.mesh.triangle(f), fitted.triangle(f));
+        let k = (template.face_panels[f] == cloth2tex_mesh::Panel::Back) as usize;
+        fabric[k] += f64::from(flat(t) * area(q) / area(t).max(1e-12));
+    }
+    let pieces = r["pieces"].as_array().unwrap();
+    assert_eq!(pieces.len(), 2, "{}: a front and a back", dxf.display());
+    for (k, (piece, name)) in pieces.iter().zip(["FRONT", "BACK"]).enumerate() {
+        assert_eq!(piece["text"]["Piece Name"], name);
+        assert_eq!((piece["cut_lines"].as_u64(), piece["closed"].as_bool(), piece["grain_lines"].as_u64()), (Some(1), Some(true), Some(1)), "{name}: {piece}");
+        let got = piece["area_mm2"].as_f64().unwrap() * 1e-6;
+        assert!((got / fabric[k] - 1.0).abs() < 0.01, "{name}: {got:.4} m² in the DXF against {:.4} m² of fitted fabric", fabric[k]);
+    }
+    let (front, back) = (pieces[0]["seams_mm"].as_object().unwrap(), pieces[1]["seams_mm"].as_object().unwrap());
+    let letters = |m: &serde_json::Map<String, serde_json::Value>| m.keys().cloned().collect::<std::collections::BTreeSet<_>>();
+    assert!(!front.is_empty() && letters(front) == letters(back), "the same seams on both pieces: {front:?} / {back:?}");
+    assert!(front.keys().all(|l| !l.starts_with("unlabelled")), "every sew line has its letter: {front:?}");
+    for (label, l) in front {
+        let (a, b) = (l.as_f64().unwrap(), back[label].as_f64().unwrap());
+        assert!((a - b).abs() < 2.0, "seam {label}: {a:.1} mm on the front, {b:.1} mm on the back");
+    }
+}

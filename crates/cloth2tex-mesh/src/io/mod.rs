@@ -1,8 +1,11 @@
-//! Mesh files: Wavefront OBJ (+ MTL), binary glTF and USDZ.
+//! Mesh files: Wavefront OBJ (+ MTL), binary glTF and USDZ; pattern
+//! files: DXF-AAMA and SVG.
 
+pub mod dxf;
 pub mod glb;
 pub mod obj;
 mod stored_zip;
+pub mod svg;
 pub mod usdz;
 
 use std::io::{Error, ErrorKind};
