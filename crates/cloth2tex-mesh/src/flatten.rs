@@ -24,10 +24,23 @@ fn rest_triangle(l: [f32; 3]) -> [Vec2; 3] {
 
 /// Flat positions of the `n` vertices of `faces` (indices below `n`),
 /// whose edge `k` of face `f` (opposite corner `k`) should be
-/// `lengths[f][k]` long; starting from `start` (counter-clockwise faces),
-/// with the `pins` (vertex, position) held where they are.
+/// `lengths[f][k]` long; starting from `start`, each face keeping its turn
+/// there (counter-clockwise or clockwise), with the `pins` (vertex,
+/// position) held where they are.
 pub fn flatten(n: usize, faces: &[[u32; 3]], lengths: &[[f32; 3]], start: &[Vec2], pins: &[(usize, Vec2)]) -> Vec<Vec2> {
-    let rest: Vec<[Vec2; 3]> = lengths.iter().map(|&l| rest_triangle(l)).collect();
+    let turn = |f: &[u32; 3]| (start[f[1] as usize] - start[f[0] as usize]).perp_dot(start[f[2] as usize] - start[f[0] as usize]);
+    let rest: Vec<[Vec2; 3]> = faces
+        .iter()
+        .zip(lengths)
+        .map(|(f, &l)| {
+            let r = rest_triangle(l);
+            if turn(f) < 0.0 {
+                r.map(|p| Vec2::new(p.x, -p.y))
+            } else {
+                r
+            }
+        })
+        .collect();
     // Half cotangent of the angle opposite each edge (k: the corner opposite).
     let weights: Vec<[f32; 3]> = rest
         .iter()

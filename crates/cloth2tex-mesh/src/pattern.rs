@@ -8,10 +8,9 @@
 //! stretched the garment: each edge's flat length times its fitted over
 //! its template length in 3D, laid flat as rigid as possible
 //! ([`crate::flatten`]). A pose (a sleeve hanging down) bends no edge, so
-//! the pieces keep the template's cut. The front is laid first; each
-//! later piece's seam points are held where the pieces before put them,
-//! so seams sewn together are equally long. The back is mirrored, as seen
-//! from behind.
+//! the pieces keep the template's cut. All pieces are laid at once and
+//! share the vertices of their seams, so seams sewn together are equally
+//! long. The back is mirrored, as seen from behind.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -134,8 +133,7 @@ impl Pattern {
         groups.sort_by_key(|g| (panel_of(g) != Panel::Front, g[0]));
         let edges = edge_faces(&fitted.faces);
         let mut seam_labels: HashMap<(u32, u32), String> = HashMap::new();
-        // Flat positions placed so far, in the front's frame.
-        let mut placed: HashMap<u32, Vec2> = HashMap::new();
+        let flat = lay_flat(fitted, template, &groups, local);
         let mut pieces = Vec::with_capacity(groups.len());
         for (i, faces) in groups.iter().enumerate() {
             let panel = panel_of(faces);
@@ -144,8 +142,8 @@ impl Pattern {
             let upper = panel.name().to_uppercase();
             let name = if same == 1 { upper } else { format!("{upper} {nth}") };
             let mirror = if panel == Panel::Front { 1.0 } else { -1.0 };
-            let flat = lay_flat(fitted, template, faces, mirror, local, &mut placed);
-            pieces.push(piece(fitted, &edges, faces, panel, name, &flat, &mut seam_labels)?);
+            let at = faces.iter().flat_map(|&f| fitted.faces[f]).map(|v| (v, Vec2::new(mirror * flat[v as usize].x, flat[v as usize].y))).collect();
+            pieces.push(piece(fitted, &edges, faces, panel, name, &at, &mut seam_labels)?);
         }
         let mut pattern = Pattern { pieces, local_stretch: local > 1.0 };
         // Laying flat bends areas a little: scale the whole pattern (all its
@@ -304,66 +302,44 @@ fn piece(
     Ok(piece)
 }
 
-/// Flat positions, in this piece's frame (x times `mirror`), of the
-/// vertices of `faces`: their template pattern stretched edge by edge as
-/// the fit stretched them (within a factor `local` of the piece's overall
-/// stretch), laid flat with the vertices in `placed` (the
-/// seams of earlier pieces, front frame) held; adds this piece's to `placed`.
-fn lay_flat(fitted: &Mesh, template: &[Vec3], faces: &[usize], mirror: f32, local: f32, placed: &mut HashMap<u32, Vec2>) -> HashMap<u32, Vec2> {
-    let mut index: HashMap<u32, usize> = HashMap::new();
-    let mut vertices: Vec<u32> = Vec::new();
-    let mut triangles = Vec::with_capacity(faces.len());
-    for &f in faces {
-        triangles.push(fitted.faces[f].map(|v| {
-            *index.entry(v).or_insert_with(|| {
-                vertices.push(v);
-                vertices.len() - 1
-            }) as u32
-        }));
-    }
-    let into_piece = |p: Vec2| Vec2::new(mirror * p.x, p.y);
-    let pattern: Vec<Vec2> = vertices.iter().map(|&v| into_piece(template[v as usize].truncate())).collect();
+/// Flat positions of every vertex in the pattern's frame (the front's:
+/// each back piece is its mirror image): the template pattern stretched
+/// edge by edge as the fit stretched it (within a factor `local` of its
+/// piece's overall stretch), all pieces laid flat at once, so that the
+/// vertices of a seam, shared by the pieces it joins, lie where both agree.
+fn lay_flat(fitted: &Mesh, template: &[Vec3], pieces: &[Vec<usize>], local: f32) -> Vec<Vec2> {
+    let pattern: Vec<Vec2> = template.iter().map(|p| p.truncate()).collect();
     // Each edge's fitted over template length in 3D, with its pattern vector.
-    let stretches: Vec<[(f32, Vec2); 3]> = triangles
-        .iter()
-        .map(|t| {
-            std::array::from_fn(|k| {
-                let (i, j) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
-                let (a, b) = (vertices[i] as usize, vertices[j] as usize);
-                let stretch = fitted.positions[a].distance(fitted.positions[b]) / template[a].distance(template[b]).max(1e-9);
-                (stretch, pattern[j] - pattern[i])
-            })
+    let stretches = |f: usize| -> [(f32, Vec2); 3] {
+        let t = fitted.faces[f];
+        std::array::from_fn(|k| {
+            let (a, b) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+            let stretch = fitted.positions[a].distance(fitted.positions[b]) / template[a].distance(template[b]).max(1e-9);
+            (stretch, pattern[b] - pattern[a])
         })
-        .collect();
-    let overall = overall_stretch(stretches.iter().flatten());
-    // Away from the overall stretch by at most a factor `local`: a fold or
-    // a pose crushes edges without the fabric shrinking.
-    let lengths: Vec<[f32; 3]> = stretches
-        .iter()
-        .map(|t| {
-            t.map(|(stretch, d)| {
+    };
+    let mut faces = Vec::new();
+    let mut lengths = Vec::new();
+    for piece in pieces {
+        let edges: Vec<[(f32, Vec2); 3]> = piece.iter().map(|&f| stretches(f)).collect();
+        let overall = overall_stretch(edges.iter().flatten());
+        // Away from the overall stretch by at most a factor `local`: a fold
+        // or a pose crushes edges without the fabric shrinking.
+        for (&f, e) in piece.iter().zip(&edges) {
+            faces.push(fitted.faces[f]);
+            lengths.push(e.map(|(stretch, d)| {
                 let base = (overall * d).length() / d.length().max(1e-9);
                 base * (stretch / base).clamp(1.0 / local, local) * d.length()
-            })
-        })
-        .collect();
-    let start: Vec<Vec2> = pattern.iter().map(|p| *p * overall).collect();
-    let mut pins: Vec<(usize, Vec2)> = vertices.iter().enumerate().filter_map(|(i, v)| placed.get(v).map(|p| (i, into_piece(*p)))).collect();
-    if pins.is_empty() {
-        // The first piece: held at the vertex nearest its middle.
-        let middle = start.iter().sum::<Vec2>() / start.len().max(1) as f32;
-        let nearest = (0..start.len()).min_by(|&a, &b| start[a].distance(middle).total_cmp(&start[b].distance(middle))).unwrap_or(0);
-        pins.push((nearest, start[nearest]));
+            }));
+        }
     }
-    let flat = flatten(vertices.len(), &triangles, &lengths, &start, &pins);
-    vertices
-        .iter()
-        .zip(flat)
-        .map(|(&v, p)| {
-            placed.entry(v).or_insert(into_piece(p));
-            (v, p)
-        })
-        .collect()
+    let all: Vec<(f32, Vec2)> = pieces.iter().flatten().flat_map(|&f| stretches(f)).collect();
+    let overall = overall_stretch(all.iter());
+    let start: Vec<Vec2> = pattern.iter().map(|p| *p * overall).collect();
+    // Held at the vertex nearest the middle.
+    let middle = start.iter().sum::<Vec2>() / start.len().max(1) as f32;
+    let nearest = (0..start.len()).min_by(|&a, &b| start[a].distance(middle).total_cmp(&start[b].distance(middle))).unwrap_or(0);
+    flatten(start.len(), &faces, &lengths, &start, &[(nearest, start[nearest])])
 }
 
 /// The fabric of face `f` of a fit: its template pattern triangle's area
