@@ -7,6 +7,8 @@ arrays.
 """
 
 import json
+import secrets
+import socket
 import sys
 import os
 import subprocess
@@ -147,4 +149,31 @@ def test_the_manifest_example_fits_every_item_with_two_processes(example, tmp_pa
     run = subprocess.run([sys.executable, script, manifest, tmp_path / "out", "2"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert sorted(line.split(":")[0] for line in run.stdout.splitlines()) == ["item-0", "item-1"], run.stdout
+    assert all((tmp_path / "out" / f"item-{i}" / "report.json").is_file() for i in range(2))
+
+
+def test_the_ray_example_fits_a_manifest_on_a_local_two_worker_cluster(example, tmp_path):
+    pytest.importorskip("ray.data", reason="SKIPPED: Ray is not installed (pip install 'ray[data]')")
+    inputs, _ = example
+    manifest = tmp_path / "items.csv"
+    manifest.write_text("id,front,back,category\n" + "".join(f"item-{i},{inputs}/front.png,{inputs}/back.png,tshirt\n" for i in range(2)))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    # A cluster of its own on the loopback address, with a token of its own.
+    token = tmp_path / "ray_token"
+    token.write_text(secrets.token_hex(32))
+    env = dict(os.environ, RAY_AUTH_TOKEN_PATH=str(token))
+    ray_cli = Path(sys.executable).parent / "ray"
+    start = [ray_cli, "start", "--head", "--num-cpus=2", "--node-ip-address=127.0.0.1", f"--port={port}", "--include-dashboard=false", "--disable-usage-stats"]
+    started = subprocess.run(start, capture_output=True, text=True, env=env)
+    assert started.returncode == 0, started.stderr
+    try:
+        script = Path(__file__).resolve().parents[1] / "examples" / "fit_with_ray.py"
+        run = subprocess.run([sys.executable, script, manifest, tmp_path / "out", f"127.0.0.1:{port}"], capture_output=True, text=True, env=env, timeout=600)
+    finally:
+        subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env)
+    assert run.returncode == 0, run.stderr[-2000:]
+    lines = sorted(line for line in run.stdout.splitlines() if line.startswith("item-"))
+    assert [line.split(":")[0] for line in lines] == ["item-0", "item-1"] and all("IoU" in line for line in lines), run.stdout
     assert all((tmp_path / "out" / f"item-{i}" / "report.json").is_file() for i in range(2))
