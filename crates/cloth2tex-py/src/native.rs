@@ -26,14 +26,32 @@ fn raise(e: Error) -> PyErr {
     }
 }
 
-/// Runs `work` without the GIL; a panic becomes a `RuntimeError`.
+/// What unwinds a fit that Python interrupted (Ctrl-C): raised by
+/// [`interruptible`] without the panic hook, caught by [`detached`].
+struct Interrupted(PyErr);
+
+/// Runs `work` without the GIL; a panic becomes a `RuntimeError`, an
+/// [`Interrupted`] fit the signal's exception (`KeyboardInterrupt`).
 fn detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
     py.detach(|| catch_unwind(AssertUnwindSafe(work)))
-        .map_err(|panic| {
-            let why = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            PyRuntimeError::new_err(format!("internal error: {}", why.unwrap_or_else(|| "a panic".into())))
+        .map_err(|panic| match panic.downcast::<Interrupted>() {
+            Ok(interrupted) => interrupted.0,
+            Err(panic) => {
+                let why = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+                PyRuntimeError::new_err(format!("internal error: {}", why.unwrap_or_else(|| "a panic".into())))
+            }
         })?
         .map_err(raise)
+}
+
+/// The fit's events, telling Python's signal handlers at every step: where
+/// one raises (Ctrl-C), the fit unwinds as [`Interrupted`].
+fn interruptible(event: cloth2tex::Event) {
+    if let cloth2tex::Event::Step(..) = event {
+        if let Err(e) = Python::attach(|py| py.check_signals()) {
+            std::panic::resume_unwind(Box::new(Interrupted(e)));
+        }
+    }
 }
 
 /// An image from Python: a file, or pixels (`bytes`, width, height,
@@ -129,9 +147,9 @@ fn fit(
         let fit = FitConfig { steps, texture_size, optimizer, level: !keep_tilt, ..Default::default() };
         let options = Options { fit, inpaint: inpaint(&inpaint_method, model, keep_light)? };
         if category == "auto" {
-            Garment::fit_auto(&front, &back, &options, &mut |_| {})
+            Garment::fit_auto(&front, &back, &options, &mut interruptible)
         } else {
-            Garment::fit(&cloth2tex::builtin_template(&category)?, front, back, &options)
+            Garment::fit_with_events(&cloth2tex::builtin_template(&category)?, &front, &back, &options, &mut interruptible)
         }
     })?;
     Ok(PyGarment { garment })

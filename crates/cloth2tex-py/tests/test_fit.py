@@ -7,11 +7,12 @@ arrays.
 """
 
 import json
-import secrets
-import socket
-import sys
 import os
+import secrets
+import signal
+import socket
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -177,3 +178,21 @@ def test_the_ray_example_fits_a_manifest_on_a_local_two_worker_cluster(example, 
     lines = sorted(line for line in run.stdout.splitlines() if line.startswith("item-"))
     assert [line.split(":")[0] for line in lines] == ["item-0", "item-1"] and all("IoU" in line for line in lines), run.stdout
     assert all((tmp_path / "out" / f"item-{i}" / "report.json").is_file() for i in range(2))
+
+
+def test_ctrl_c_stops_a_fit(example):
+    inputs, _ = example
+    # A fit of thousands of steps, interrupted once it is under way.
+    code = (
+        "import sys, cloth2tex\n"
+        "print('fitting', flush=True)\n"
+        f"cloth2tex.fit({str(inputs / 'front.png')!r}, {str(inputs / 'back.png')!r}, steps=20000, inpaint='none')\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "fitting"
+    time.sleep(3)
+    child.send_signal(signal.SIGINT)
+    start = time.perf_counter()
+    _, stderr = child.communicate(timeout=60)
+    assert child.returncode != 0 and "KeyboardInterrupt" in stderr, stderr[-2000:]
+    assert time.perf_counter() - start < 10, "the fit stops within a few steps"

@@ -12,7 +12,7 @@ Images and masks may be paths, ``PIL.Image`` objects or NumPy
 :class:`InputError` (a ``ValueError``) with the message the command line
 prints; an output that cannot be written raises :class:`OutputError` (an
 ``OSError``). The GIL is released while a garment is fitted, so threads
-fit in parallel.
+fit in parallel; Ctrl-C stops a fit at its next step.
 """
 
 from __future__ import annotations
