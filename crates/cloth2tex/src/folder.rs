@@ -24,14 +24,14 @@ impl Garment {
     /// `report.html`.
     pub fn write_into(&self, dir: &Path) -> Result<(), Error> {
         let views = || crate::turntable::views(&self.fit.mesh, &self.fit.texture);
-        finish_folder(dir, views, || self.write_files(dir), &self.page, ("garment.glb", "report.html"), |glb| crate::page::garment_page(self, glb), &self.report_json())
+        finish_folder(dir, views, || self.write_files(dir), &self.page, ("garment.glb", "report.html"), |glb| crate::page::garment_page(self, glb), || self.report_json())
     }
 }
 
 /// The common end of an output folder: the turntable of the `views` drawn
 /// and written beside `files`, then the page `html.1` (with the GLB `html.0` inline
-/// when the page has a 3D viewer) and, last, `report.json`: a folder with
-/// a report is a finished one.
+/// when the page has a 3D viewer) and, last, `report.json` (made then, so
+/// it sees what the files computed): a folder with a report is a finished one.
 pub(crate) fn finish_folder(
     dir: &Path,
     views: impl FnOnce() -> Vec<image::RgbaImage> + Send,
@@ -39,7 +39,7 @@ pub(crate) fn finish_folder(
     page: &crate::Page,
     html: (&str, &str),
     make_page: impl FnOnce(&[u8]) -> String,
-    report: &serde_json::Value,
+    report: impl FnOnce() -> serde_json::Value,
 ) -> Result<(), Error> {
     // The turntable (16 renders, 16 palettes) is written beside the rest.
     let (turntable, files) = rayon::join(|| crate::turntable::write_gif(&dir.join("turntable.gif"), views()), files);
@@ -50,6 +50,6 @@ pub(crate) fn finish_folder(
     let path = dir.join(html.1);
     std::fs::write(&path, make_page(&glb)).map_err(|e| Error::write(&path, e))?;
     let path = dir.join("report.json");
-    let text = serde_json::to_string_pretty(report).expect("JSON values serialise");
+    let text = serde_json::to_string_pretty(&report()).expect("JSON values serialise");
     std::fs::write(&path, text).map_err(|e| Error::write(&path, e))
 }

@@ -2,6 +2,7 @@
 
 use std::borrow::Cow;
 use std::path::Path;
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use cloth2tex_fit::{write_labelme, Event, Fit, Fitter, Report, View};
@@ -49,6 +50,8 @@ pub struct Garment {
     pub page: Page,
     /// How the template was chosen, where `--category auto` chose it.
     pub category: Option<CategoryChoice>,
+    /// The sewing pattern, once laid flat (see [`Garment::pattern`]).
+    pattern: OnceLock<Result<Option<Pattern>, String>>,
 }
 
 impl Garment {
@@ -119,7 +122,7 @@ impl Garment {
             fit.texture = inpaint(Coarse { texture: &coarse, observed: &fit.observed, panels: &panels(&coarse), normals: &normals }, m);
             Inpainting { method: m.name(), delit: m.delights(), seconds: start.elapsed().as_secs_f64() }
         });
-        Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default(), category: None }
+        Garment { name: name.to_string(), fit, views, coarse, inpainting, page: Page::default(), category: None, pattern: OnceLock::new() }
     }
 
     /// The fit's figures.
@@ -144,7 +147,7 @@ impl Garment {
             report["category"] = serde_json::to_value(c).expect("the choice serialises");
         }
         if let Ok(Some(pattern)) = self.pattern() {
-            report["pattern"] = pattern_json(&pattern);
+            report["pattern"] = pattern_json(pattern);
         }
         report
     }
@@ -207,10 +210,14 @@ impl Garment {
     }
 
     /// The sewing pattern of the fitted garment, one piece per panel; none
-    /// for a template read from a file, which has no flat pattern.
-    pub fn pattern(&self) -> Result<Option<Pattern>, Error> {
-        let Some(template) = &self.fit.template_positions else { return Ok(None) };
-        Pattern::from_fit(&self.fit.mesh, template, &self.fit.panels).map(Some).map_err(|e| Error::Output(e.to_string()))
+    /// for a template read from a file, which has no flat pattern. Laid
+    /// flat once, on first use.
+    pub fn pattern(&self) -> Result<Option<&Pattern>, Error> {
+        let laid = self.pattern.get_or_init(|| {
+            let Some(template) = &self.fit.template_positions else { return Ok(None) };
+            Pattern::from_fit(&self.fit.mesh, template, &self.fit.panels).map(Some).map_err(|e| e.to_string())
+        });
+        laid.as_ref().map(Option::as_ref).map_err(|e| Error::Output(e.clone()))
     }
 
     /// Writes `pattern.dxf` (DXF-AAMA), `pattern.svg` (the prints
@@ -227,17 +234,13 @@ impl Garment {
         let mut images = Vec::new();
         for piece in &pattern.pieces {
             let name = format!("{}.png", piece.name.to_lowercase().replace(' ', "_"));
-            let path = folder.join(&name);
-            let mut png = Vec::new();
-            let image = cutout::cut_out(piece, &self.fit.mesh, &self.fit.texture);
-            image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| Error::write(&path, e))?;
-            std::fs::write(&path, &png).map_err(|e| Error::write(&path, e))?;
+            let png = save_png(&cutout::cut_out(piece, &self.fit.mesh, &self.fit.texture), &folder.join(&name))?;
             // The drawing holds its prints, so it shows wherever it is opened.
             images.push(Some(format!("data:image/png;base64,{}", crate::html::base64(&png))));
         }
         let style = io::dxf::Style { name: &self.name, size: PATTERN_SIZE };
-        io::dxf::write(&dir.join("pattern.dxf"), &pattern, &style).map_err(|e| Error::Output(e.to_string()))?;
-        io::svg::write(&dir.join("pattern.svg"), &pattern, &images).map_err(|e| Error::Output(e.to_string()))
+        io::dxf::write(&dir.join("pattern.dxf"), pattern, &style).map_err(|e| Error::Output(e.to_string()))?;
+        io::svg::write(&dir.join("pattern.svg"), pattern, &images).map_err(|e| Error::Output(e.to_string()))
     }
 
     fn write_glb(&self, path: &Path, png: &[u8]) -> Result<(), Error> {

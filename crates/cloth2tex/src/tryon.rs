@@ -155,7 +155,7 @@ impl TryOn {
         let (scene, atlas) = self.scene();
         let views = || crate::turntable::views(&scene, &atlas);
         let files = || self.write_files(dir, &scene, &atlas);
-        crate::folder::finish_folder(dir, views, files, &self.page, ("tryon.glb", "tryon.html"), |glb| crate::page::tryon_page(self, glb), &self.report_json())
+        crate::folder::finish_folder(dir, views, files, &self.page, ("tryon.glb", "tryon.html"), |glb| crate::page::tryon_page(self, glb), || self.report_json())
     }
 
     fn write_files(&self, dir: &Path, scene: &Mesh, atlas: &RgbaImage) -> Result<(), Error> {
