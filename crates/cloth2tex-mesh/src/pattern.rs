@@ -531,6 +531,24 @@ mod tests {
     }
 
     #[test]
+    fn pieces_stretched_as_a_whole_are_the_pattern_scaled() {
+        // The fallback where the fit's own stretch makes a cut line cross.
+        let t = tshirt();
+        let rest = Pattern::from_fit(&t.mesh, &t.mesh.positions, &t.face_panels).unwrap();
+        let wide = Mesh { positions: t.mesh.positions.iter().map(|p| Vec3::new(1.2 * p.x, 0.9 * p.y, p.z)).collect(), ..t.mesh.clone() };
+        let whole = Pattern::laid_flat(&wide, &t.mesh.positions, &t.face_panels, 1.0).unwrap();
+        assert!(!whole.local_stretch);
+        for (a, b) in rest.pieces.iter().zip(&whole.pieces) {
+            // (Not exactly 1.2 x 0.9: the depth of the inflated panels kept
+            // its size, and the whole pattern is scaled to the fabric's area.)
+            let ratio = b.size / a.size;
+            assert!((ratio - Vec2::new(1.2, 0.9)).abs().max_element() < 0.05, "{}: {ratio}", a.name);
+            let off = a.outline.iter().zip(&b.outline).map(|(p, q)| (*p * ratio).distance(*q)).fold(0.0, f32::max);
+            assert!(off < 0.002, "{}: a cut-line point {off} m off the pattern scaled by {ratio}", a.name);
+        }
+    }
+
+    #[test]
     fn a_panel_shrunk_to_nothing_is_refused_with_its_name() {
         let t = tshirt();
         let tiny = Mesh { positions: t.mesh.positions.iter().map(|p| *p * 1e-3).collect(), ..t.mesh.clone() };
