@@ -318,14 +318,14 @@ fn lay_flat(fitted: &Mesh, template: &[Vec3], pieces: &[Vec<usize>], local: f32)
             (stretch, pattern[b] - pattern[a])
         })
     };
+    let edges: Vec<Vec<[(f32, Vec2); 3]>> = pieces.iter().map(|piece| piece.iter().map(|&f| stretches(f)).collect()).collect();
     let mut faces = Vec::new();
     let mut lengths = Vec::new();
-    for piece in pieces {
-        let edges: Vec<[(f32, Vec2); 3]> = piece.iter().map(|&f| stretches(f)).collect();
+    for (piece, edges) in pieces.iter().zip(&edges) {
         let overall = overall_stretch(edges.iter().flatten());
         // Away from the overall stretch by at most a factor `local`: a fold
         // or a pose crushes edges without the fabric shrinking.
-        for (&f, e) in piece.iter().zip(&edges) {
+        for (&f, e) in piece.iter().zip(edges) {
             faces.push(fitted.faces[f]);
             lengths.push(e.map(|(stretch, d)| {
                 let base = (overall * d).length() / d.length().max(1e-9);
@@ -333,8 +333,7 @@ fn lay_flat(fitted: &Mesh, template: &[Vec3], pieces: &[Vec<usize>], local: f32)
             }));
         }
     }
-    let all: Vec<(f32, Vec2)> = pieces.iter().flatten().flat_map(|&f| stretches(f)).collect();
-    let overall = overall_stretch(all.iter());
+    let overall = overall_stretch(edges.iter().flatten().flatten());
     let start: Vec<Vec2> = pattern.iter().map(|p| *p * overall).collect();
     // Held at the vertex nearest the middle.
     let middle = start.iter().sum::<Vec2>() / start.len().max(1) as f32;

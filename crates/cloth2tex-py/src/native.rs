@@ -65,12 +65,12 @@ enum Pixels {
 impl Pixels {
     fn image(&self, what: &str) -> PyResult<DynamicImage> {
         let Pixels::Raw(bytes, w, h, c) = self else { unreachable!("files are opened by the library") };
-        let data = bytes.to_vec();
-        let bad = || InputError::new_err(format!("{what}: {} bytes are not {w} x {h} x {c}", data.len()));
+        let (data, len) = (bytes.to_vec(), bytes.len());
+        let bad = || InputError::new_err(format!("{what}: {len} bytes are not {w} x {h} x {c}"));
         Ok(match c {
-            1 => DynamicImage::ImageLuma8(GrayImage::from_raw(*w, *h, data.clone()).ok_or_else(bad)?),
-            3 => DynamicImage::ImageRgb8(RgbImage::from_raw(*w, *h, data.clone()).ok_or_else(bad)?),
-            4 => DynamicImage::ImageRgba8(RgbaImage::from_raw(*w, *h, data.clone()).ok_or_else(bad)?),
+            1 => DynamicImage::ImageLuma8(GrayImage::from_raw(*w, *h, data).ok_or_else(bad)?),
+            3 => DynamicImage::ImageRgb8(RgbImage::from_raw(*w, *h, data).ok_or_else(bad)?),
+            4 => DynamicImage::ImageRgba8(RgbaImage::from_raw(*w, *h, data).ok_or_else(bad)?),
             _ => return Err(InputError::new_err(format!("{what}: {c} channels (give 1, 3 or 4)"))),
         })
     }

@@ -28,7 +28,7 @@ BIN = Path(os.environ.get("CLOTH2TEX_BIN", ROOT / "target" / "debug" / "cloth2te
 STEPS = 20
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def example(tmp_path_factory):
     """The example's inputs and the command line's fit of them."""
     if not BIN.is_file():
